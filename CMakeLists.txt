@@ -1,0 +1,101 @@
+cmake_minimum_required(VERSION 3.16)
+project(HierarchicalCADSmoother VERSION 0.1.0 LANGUAGES C CXX)
+
+# Untangles and smooths finite-element meshes while boundary nodes slide on the CAD model.
+# Layers: Filters/Core (C++17 + Eigen), Filters/CAD (OpenCASCADE + Gmsh), Filters (thin VTK
+# classes), Plugin (ParaView), Testing.
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+
+option(HCS_BUILD_TESTING "Build the tests" ON)
+option(HCS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HCS_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" ON)
+# Core-only builds need nothing but Eigen and GoogleTest: quick iteration on Filters/Core.
+option(HCS_CORE_ONLY "Build only Filters/Core and its tests" OFF)
+
+# Warnings apply to the project's own code only (targets add this interface library).
+add_library(hcs_warnings INTERFACE)
+target_compile_options(hcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+
+# ---- dependencies ----------------------------------------------------------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(HCS_CORE_ONLY)
+  add_subdirectory(Filters/Core)
+  if(HCS_BUILD_TESTING)
+    include(CTest)
+    add_subdirectory(Testing)
+  endif()
+  return()
+endif()
+find_package(OpenCASCADE REQUIRED)
+include(cmake/FindGmshLibrary.cmake)
+
+# ParaView's CMake config asks for MPI's C component before it is found.
+find_package(MPI COMPONENTS C)
+find_package(ParaView 5.10 REQUIRED COMPONENTS
+  VTKExtensions::Core RemotingCore RemotingServerManager
+  OPTIONAL_COMPONENTS Python)
+find_package(Python3 COMPONENTS Interpreter Development)
+
+# ---- libraries -------------------------------------------------------------------------------
+add_subdirectory(Filters/Core)
+add_subdirectory(Filters/CAD)
+
+set(hcs_python_package "hierarchicalcadsmoother")
+set(hcs_python_destination "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
+
+vtk_module_scan(
+  MODULE_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Filters/vtk.module"
+  REQUEST_MODULES HierarchicalCADSmoother::Filters
+  PROVIDES_MODULES hcs_modules
+  ENABLE_TESTS OFF)
+vtk_module_build(
+  MODULES ${hcs_modules}
+  INSTALL_EXPORT HierarchicalCADSmootherModules
+  CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/HierarchicalCADSmoother"
+  HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/HierarchicalCADSmoother"
+  VERSION "${PROJECT_VERSION}"
+  SOVERSION 0)
+
+vtk_module_wrap_python(
+  MODULES ${hcs_modules}
+  TARGET HierarchicalCADSmoother::PythonModules
+  WRAPPED_MODULES hcs_wrapped_modules
+  PYTHON_PACKAGE "${hcs_python_package}"
+  MODULE_DESTINATION "${hcs_python_destination}"
+  INSTALL_EXPORT HierarchicalCADSmootherPython
+  CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/HierarchicalCADSmoother"
+  BUILD_STATIC OFF)
+# The package's __init__.py imports every wrapped class so users write
+# `from hierarchicalcadsmoother import vtkHierarchicalCADSmoother`.
+configure_file(Filters/python/__init__.py.in
+  "${CMAKE_BINARY_DIR}/${hcs_python_destination}/${hcs_python_package}/__init__.py" @ONLY)
+install(FILES "${CMAKE_BINARY_DIR}/${hcs_python_destination}/${hcs_python_package}/__init__.py"
+  DESTINATION "${hcs_python_destination}/${hcs_python_package}")
+
+if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/Applications/CMakeLists.txt")
+  add_subdirectory(Applications)
+endif()
+
+if(HCS_BUILD_PARAVIEW_PLUGIN)
+  add_subdirectory(Plugin)
+endif()
+
+include(cmake/ExportPackage.cmake)
+
+if(HCS_BUILD_TESTING)
+  include(CTest)
+  enable_testing()
+  add_subdirectory(Testing)
+endif()

@@ -1,0 +1,6 @@
+# hcs_core: plain C++17 + Eigen. No VTK, no OpenCASCADE. Every .cxx in this folder is part of it.
+file(GLOB hcs_core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cxx")
+file(GLOB hcs_core_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.h")
+add_library(hcs_core STATIC ${hcs_core_sources} ${hcs_core_headers})
+target_include_directories(hcs_core PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
+target_link_libraries(hcs_core PUBLIC Eigen3::Eigen PRIVATE hcs_warnings)

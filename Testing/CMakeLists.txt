@@ -1,0 +1,73 @@
+# Test layout: drop a file in the right folder and it becomes a test.
+#   Core/Test*.cxx       GoogleTest, links hcs_core
+#   CAD/Test*.cxx        GoogleTest, links hcs_cad (OpenCASCADE)
+#   VTK/Test*.cxx        GoogleTest, links the VTK module
+#   Python/pv_*.py       run by pvpython with the plugin path in HCS_PLUGIN
+#   Python/py_*.py       run by /usr/bin/python3 with the build's PYTHONPATH
+#   Benchmarks/Bench*.cxx  Google Benchmark programs: built, never timed by CTest
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(hcs_data_dir "${PROJECT_SOURCE_DIR}/Data")
+set(hcs_test_output_dir "${CMAKE_BINARY_DIR}/Testing/Temporary")
+file(MAKE_DIRECTORY "${hcs_test_output_dir}")
+
+function(hcs_add_gtests folder)
+  file(GLOB tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/Test*.cxx")
+  foreach(source IN LISTS tests)
+    get_filename_component(name "${source}" NAME_WE)
+    add_executable(${name} "${source}")
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main hcs_warnings)
+    target_compile_definitions(${name} PRIVATE
+      HCS_DATA_DIR="${hcs_data_dir}" HCS_TEST_OUTPUT_DIR="${hcs_test_output_dir}")
+    gtest_discover_tests(${name} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
+      PROPERTIES LABELS ${folder})
+  endforeach()
+endfunction()
+
+hcs_add_gtests(Core hcs_core)
+if(HCS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB benches CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/Bench*.cxx")
+  foreach(source IN LISTS benches)
+    get_filename_component(name "${source}" NAME_WE)
+    add_executable(${name} "${source}")
+    target_link_libraries(${name} PRIVATE hcs_core benchmark::benchmark hcs_warnings)
+    if(TARGET hcs_cad)
+      target_link_libraries(${name} PRIVATE hcs_cad)
+    endif()
+    target_compile_definitions(${name} PRIVATE HCS_DATA_DIR="${hcs_data_dir}")
+  endforeach()
+endif()
+
+if(HCS_CORE_ONLY)
+  return()
+endif()
+hcs_add_gtests(CAD hcs_cad Gmsh::Gmsh)
+hcs_add_gtests(VTK HierarchicalCADSmoother::Filters hcs_core hcs_cad Gmsh::Gmsh VTK::CommonCore VTK::CommonDataModel
+  VTK::CommonExecutionModel VTK::FiltersVerdict VTK::FiltersCore VTK::FiltersGeneral
+  VTK::IOXML VTK::IOLegacy)
+
+# ---- Python tests ----------------------------------------------------------------------------
+set(hcs_pythonpath "${CMAKE_BINARY_DIR}/${hcs_python_destination}")
+find_program(HCS_PVPYTHON pvpython HINTS ${ParaView_PREFIX_PATH}/bin)
+file(GLOB pv_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/pv_*.py")
+file(GLOB py_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/py_*.py")
+set(hcs_py_env
+  "HCS_DATA_DIR=${hcs_data_dir}"
+  "HCS_TEST_OUTPUT_DIR=${hcs_test_output_dir}"
+  "HCS_BINARY_DIR=${CMAKE_BINARY_DIR}"
+  "HCS_PLUGIN=$<$<TARGET_EXISTS:HierarchicalCADSmootherPlugin>:$<TARGET_FILE:HierarchicalCADSmootherPlugin>>")
+foreach(script IN LISTS pv_tests)
+  get_filename_component(name "${script}" NAME_WE)
+  add_test(NAME Python.${name} COMMAND ${HCS_PVPYTHON} --force-offscreen-rendering "${script}")
+  set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT "${hcs_py_env}" LABELS Python)
+endforeach()
+foreach(script IN LISTS py_tests)
+  get_filename_component(name "${script}" NAME_WE)
+  add_test(NAME Python.${name} COMMAND /usr/bin/python3 "${script}")
+  set_tests_properties(Python.${name} PROPERTIES
+    ENVIRONMENT "${hcs_py_env};PYTHONPATH=${hcs_pythonpath}" LABELS Python)
+endforeach()
+
+add_subdirectory(External)
