@@ -1,0 +1,80 @@
+// Validation of the CAD classification of mesh nodes, run on every input mesh before smoothing.
+//
+// The smoother trusts three point-data arrays (CADEntityDimension, CADEntityTag,
+// CADParametricCoordinates). A node with a wrong tag or a stale parameter would be pulled onto the
+// wrong entity at the first iteration, which looks like a smoother bug. Checking up front turns
+// such input errors into a clear message naming the node.
+//
+// Pure C++: it sees the geometry only through hcs::GeometryModel, so the core tests can drive it
+// with closed-form models.
+#pragma once
+
+#include "hcsGeometryModel.h"
+
+#include <string>
+#include <vector>
+
+namespace hcs
+{
+
+/// What to do with a curve/surface node whose parameters do not evaluate to its position (or
+/// lie outside the edge range / trimmed face).
+enum class InvalidParameterPolicy
+{
+  Fail,      ///< report the node as an issue, leave its parameters untouched
+  Reproject, ///< recompute the parameters by projection; an issue only if still too far
+};
+
+struct NodeClassificationIssue
+{
+  long long Node = -1;   ///< 0-based node index
+  int Dimension = -1;    ///< as given in the input
+  int Tag = 0;           ///< as given in the input
+  double Distance = 0.0; ///< |x_node - entity(params)| (or to the vertex); 0 if not applicable
+  std::string Message;   ///< one line, names node, entity and what is wrong
+};
+
+struct NodeClassificationReport
+{
+  bool Valid = true;          ///< false when any issue remains after the policy was applied
+  double MaximumDistance = 0; ///< largest |x_node - entity(params)| over checked nodes
+  long long Reprojected = 0;  ///< nodes whose parameters were recomputed by projection
+  std::vector<NodeClassificationIssue> Issues; ///< the first MaximumKeptIssues issues
+  long long IssueCount = 0;                    ///< all issues, including those not kept
+  double Tolerance = 0.0;                      ///< absolute tolerance used (relative * ModelSize)
+
+  static constexpr std::size_t MaximumKeptIssues = 20;
+
+  /// One human-readable paragraph: counts, tolerance, max distance, and the first offending nodes.
+  std::string Summary() const;
+};
+
+/// Validates (and with Reproject / parametersMissing repairs) the classification of the nodes.
+///
+/// points: 3 doubles per node; dimension, tag: 1 int per node; parameters: 2 doubles per node,
+/// updated in place when reprojected, or computed for every curve/surface node when
+/// `parametersMissing` is true (then `parameters` must still point to 2*numberOfNodes writable
+/// doubles; the caller should warn the user that parameters were recomputed).
+///
+/// Checks: dimension in 0..3; tag in 1..NumberOfEntities(dim) (dimension 3 only when the model has
+/// solids; otherwise any positive tag is accepted for interior nodes); vertex nodes lie on their
+/// CAD vertex; curve/surface nodes' parameters are inside the edge range / trimmed face (periodic
+/// directions wrap) and evaluate to the node position. All distances are compared with
+/// relativeTolerance * model.ModelSize().
+NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
+  const double* points,
+  long long numberOfNodes,
+  const int* dimension,
+  const int* tag,
+  double* parameters,
+  bool parametersMissing,
+  InvalidParameterPolicy policy,
+  double relativeTolerance = 1e-6);
+
+/// Maps t into [range.Min, range.Max] for a periodic range (unchanged otherwise).
+double WrapParameter(const ParameterRange& range, double t);
+
+/// True when t lies in the range widened by `slack` (after wrapping when periodic).
+bool ParameterInRange(const ParameterRange& range, double t, double slack);
+
+} // namespace hcs
