@@ -1,0 +1,275 @@
+// The regularised algebraic shape distortion of the paper (Eq. 1-4) and the element objective
+// the smoother minimises (Eq. 5/7), with closed-form first and second derivatives.
+//
+// Point-wise, for S = D(phi_P) D(phi_I)^-1 (n x n, n = 2 or 3), sigma = det S:
+//   eta*(S) = |S|^2 / (n h(sigma)^(2/n)),  h from hcsRegularization.h (delta = 0: Eq. 1).
+// eta = 1 exactly when S is a scaled rotation (the element is an ideal element moved, rotated
+// and scaled); eta >= 1 otherwise; eta -> infinity as sigma -> 0+ when delta = 0.
+//
+// Element level (ideal element of unit measure, normalised weights W_q, hcsReferenceElement.h):
+//   distortion   eta_e = ||eta||_e / ||1||_e = sqrt(sum_q W_q eta(S_q)^2)   (delta = 0, Eq. 4)
+//   quality      q_e   = 1 / eta_e, and q_e = 0 for an inverted element
+//   objective    f_e   = 1/2 ||eta* - 1||_e^2 = 1/2 sum_q W_q (eta*(S_q) - 1)^2  (Eq. 5/7)
+//
+// Derivatives with respect to node a: S_q = sum_i x_i b_{q,i}^T, so moving x_a by u changes
+// S_q by the RANK-ONE matrix u b^T (b = b_{q,a}); the determinant is then affine in u
+// (matrix determinant lemma), and with s = S b, c = cof(S) b, F = |S|^2, P = h^(-2/n):
+//   grad_u eta = (2 P s + F P' c) / n
+//   hess_u eta = (2 |b|^2 P I + 2 P' (s c^T + c s^T) + F P'' c c^T) / n.
+// That is why the node derivatives cost about as much as the value.
+#pragma once
+
+#include "hcsReferenceElement.h"
+#include "hcsRegularization.h"
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include <cmath>
+#include <limits>
+
+namespace hcs
+{
+
+// ---- point-wise measure (templates so the hot loops inline them; N = 2 or 3) ----------------
+
+/// Cofactor matrix of S (cof(S) = det(S) S^-T, but defined for singular S): d det / dS.
+template<int N>
+Eigen::Matrix<double, N, N> Cofactor(const Eigen::Matrix<double, N, N>& S);
+
+/// P(sigma) = h(sigma)^(-2/n) and its first two derivatives, computed without cancellation.
+/// Returns false (outputs +inf) when h = 0 (delta = 0 and sigma <= 0).
+template<int N>
+bool DistortionDeterminantFactor(double sigma, double delta, double& P, double& dP, double& d2P);
+
+/// eta*(S) (Eq. 2; Eq. 1 when delta = 0). +inf when delta = 0 and det S <= 0.
+template<int N>
+double PointwiseDistortion(const Eigen::Matrix<double, N, N>& S, double delta);
+
+/// eta*(S), its gradient d eta / dS (N x N) and Hessian d2 eta / dS dS (N^2 x N^2, indices
+/// r * N + c of S(r, c)), in closed form. Values are +inf when delta = 0 and det S <= 0.
+template<int N>
+double PointwiseDistortionDerivatives(const Eigen::Matrix<double, N, N>& S,
+  double delta,
+  Eigen::Matrix<double, N, N>& gradient,
+  Eigen::Matrix<double, N * N, N * N>& hessian);
+
+/// S at quadrature point q of the reference element for node coordinates X (node-major,
+/// Dimension doubles per node).
+template<int N>
+Eigen::Matrix<double, N, N> QuadratureJacobian(const ReferenceElement& ref, const double* X, int q);
+
+/// S at corner frame k (S_corner = E_physical E_ideal^-1, see CornerFrame).
+template<int N>
+Eigen::Matrix<double, N, N> CornerJacobian(const ReferenceElement& ref, const double* X, int k);
+
+// ---- element level: the API the smoother calls ---------------------------------------------
+
+/// X: node coordinates of one element, node-major, ElementDimension(type) doubles per node
+/// (2D elements take in-plane coordinates), VTK node order. delta in units of det S.
+/// Returns f_e = 1/2 sum_q W_q (eta*(S_q) - 1)^2; +inf if delta = 0 and some det S_q <= 0.
+double ElementObjective(const ReferenceElement& ref, const double* X, double delta);
+
+/// Value of the element objective and its gradient (dim) and Hessian (dim x dim, row-major)
+/// with respect to the coordinates of local node `a`. No heap allocation.
+/// gradient/hessian may not be null. If the value is +inf (delta = 0 and an inverted point),
+/// gradient and hessian are filled with zeros.
+double ElementObjectiveNodeDerivatives(const ReferenceElement& ref,
+  const double* X,
+  int a,
+  double delta,
+  double* gradient,
+  double* hessian);
+
+struct ElementQuality
+{
+  /// eta_e with delta = 0 (Eq. 4); +inf for an inverted element.
+  double Distortion;
+  /// 1 / eta_e in [0, 1]; 0 for an inverted element.
+  double Quality;
+  /// Non-positive det S at some quadrature point or corner (see CornerFrame).
+  bool Inverted;
+  /// Minimum over corner frames of det(E) / prod |E columns|, divided by the same value of the
+  /// ideal element: 1 for the ideal, negative at an inverted corner. For tetrahedra this is
+  /// Verdict's tet scaled Jacobian; for quadrilaterals and hexahedra Verdict's corner scaled
+  /// Jacobian (Verdict's hex metric additionally checks the centre).
+  double MinimumScaledJacobian;
+  /// ElementMinimumDeterminant().
+  double MinimumDeterminant;
+};
+
+/// Quality of one element with the unregularised measure (delta = 0).
+ElementQuality EvaluateElementQuality(const ReferenceElement& ref, const double* X);
+
+/// Minimum of det S over the quadrature points and the corner frames, in units of det S
+/// (length^n: physical measure per unit ideal measure; for an ideal-shaped element of measure
+/// V it is V). Compare it with ElementMeasure() for a scale-free value; feed the mesh minimum
+/// to AutomaticDelta() together with a reference determinant.
+double ElementMinimumDeterminant(const ReferenceElement& ref, const double* X);
+
+/// Signed measure of the element, sum_q W_q det S_q (the physical area/volume for the default
+/// rules, exact for linear simplices, bilinear quads, trilinear hexes). Units of det S.
+double ElementMeasure(const ReferenceElement& ref, const double* X);
+
+/// Point-wise unregularised distortion eta(S_corner) at every corner frame, into `values`
+/// (NumberOfCornerFrames() doubles, +inf at inverted corners). For quadrilaterals and
+/// hexahedra, 1 / min over corners equals Verdict's quad/hex "shape"; for triangles and
+/// tetrahedra the corner Jacobian equals S and 1 / eta is Verdict's "shape".
+void CornerDistortions(const ReferenceElement& ref, const double* X, double* values);
+
+// ---- template implementations ----------------------------------------------------------------
+
+template<>
+inline Eigen::Matrix<double, 2, 2> Cofactor<2>(const Eigen::Matrix<double, 2, 2>& S)
+{
+  Eigen::Matrix<double, 2, 2> C;
+  C << S(1, 1), -S(1, 0), -S(0, 1), S(0, 0);
+  return C;
+}
+
+template<>
+inline Eigen::Matrix<double, 3, 3> Cofactor<3>(const Eigen::Matrix<double, 3, 3>& S)
+{
+  // Row i of cof(S) is the cross product of the other two rows (cyclically): d det / d row_i.
+  Eigen::Matrix<double, 3, 3> C;
+  C.row(0) = S.row(1).cross(S.row(2));
+  C.row(1) = S.row(2).cross(S.row(0));
+  C.row(2) = S.row(0).cross(S.row(1));
+  return C;
+}
+
+template<int N>
+inline bool DistortionDeterminantFactor(double sigma,
+  double delta,
+  double& P,
+  double& dP,
+  double& d2P)
+{
+  const double r = std::sqrt(sigma * sigma + 4.0 * delta * delta);
+  // h without cancellation: (sigma + r) / 2 when sigma >= 0, 2 delta^2 / (r - sigma) otherwise.
+  const double h = sigma >= 0.0 ? 0.5 * (sigma + r) : 2.0 * delta * delta / (r - sigma);
+  if (!(h > 0.0))
+  {
+    P = dP = d2P = std::numeric_limits<double>::infinity();
+    return false;
+  }
+  constexpr double p = -2.0 / N;
+  if constexpr (N == 2)
+  {
+    P = 1.0 / h;
+  }
+  else
+  {
+    const double c = std::cbrt(h);
+    P = 1.0 / (c * c);
+  }
+  // P = h^p, h' = h / r, so P' = p P / r and P'' = p P (p - sigma / r) / r^2: no cancellation,
+  // and with delta = 0 (r = sigma) these reduce to the derivatives of sigma^p.
+  const double invR = 1.0 / r;
+  dP = p * P * invR;
+  d2P = p * P * (p - sigma * invR) * invR * invR;
+  return true;
+}
+
+template<int N>
+inline double PointwiseDistortion(const Eigen::Matrix<double, N, N>& S, double delta)
+{
+  double P, dP, d2P;
+  if (!DistortionDeterminantFactor<N>(S.determinant(), delta, P, dP, d2P))
+  {
+    return std::numeric_limits<double>::infinity();
+  }
+  return S.squaredNorm() * P / N;
+}
+
+template<int N>
+inline double PointwiseDistortionDerivatives(const Eigen::Matrix<double, N, N>& S,
+  double delta,
+  Eigen::Matrix<double, N, N>& gradient,
+  Eigen::Matrix<double, N * N, N * N>& hessian)
+{
+  double P, dP, d2P;
+  if (!DistortionDeterminantFactor<N>(S.determinant(), delta, P, dP, d2P))
+  {
+    const double inf = std::numeric_limits<double>::infinity();
+    gradient.setConstant(inf);
+    hessian.setConstant(inf);
+    return inf;
+  }
+  const double F = S.squaredNorm();
+  const Eigen::Matrix<double, N, N> C = Cofactor<N>(S);
+  gradient = (2.0 * P * S + F * dP * C) / N;
+  for (int r = 0; r < N; ++r)
+  {
+    for (int c = 0; c < N; ++c)
+    {
+      for (int s = 0; s < N; ++s)
+      {
+        for (int d = 0; d < N; ++d)
+        {
+          // Second derivative of det S: eps_rs eps_cd (2D); sum_mp eps_rsm eps_cdp S_mp (3D).
+          double d2sigma = 0.0;
+          if constexpr (N == 2)
+          {
+            if (r != s && c != d)
+            {
+              d2sigma = ((r < s) == (c < d)) ? 1.0 : -1.0;
+            }
+          }
+          else
+          {
+            if (r != s && c != d)
+            {
+              const int m = 3 - r - s;
+              const int q = 3 - c - d;
+              const double er = ((s - r + 3) % 3 == 1) ? 1.0 : -1.0; // eps_{r s m}
+              const double ec = ((d - c + 3) % 3 == 1) ? 1.0 : -1.0; // eps_{c d q}
+              d2sigma = er * ec * S(m, q);
+            }
+          }
+          const double value = ((r == s && c == d) ? 2.0 * P : 0.0) +
+                               2.0 * dP * (S(r, c) * C(s, d) + C(r, c) * S(s, d)) +
+                               F * d2P * C(r, c) * C(s, d) + F * dP * d2sigma;
+          hessian(r * N + c, s * N + d) = value / N;
+        }
+      }
+    }
+  }
+  return F * P / N;
+}
+
+template<int N>
+inline Eigen::Matrix<double, N, N> QuadratureJacobian(const ReferenceElement& ref,
+  const double* X,
+  int q)
+{
+  const double* B = ref.IdealGradients(q);
+  const int nodes = ref.NumberOfNodes();
+  Eigen::Matrix<double, N, N> S = Eigen::Matrix<double, N, N>::Zero();
+  for (int i = 0; i < nodes; ++i)
+  {
+    const Eigen::Map<const Eigen::Matrix<double, N, 1>> x(X + i * N);
+    const Eigen::Map<const Eigen::Matrix<double, 1, N>> b(B + i * N);
+    S.noalias() += x * b;
+  }
+  return S;
+}
+
+template<int N>
+inline Eigen::Matrix<double, N, N> CornerJacobian(const ReferenceElement& ref,
+  const double* X,
+  int k)
+{
+  const CornerFrame& frame = ref.GetCornerFrame(k);
+  const Eigen::Map<const Eigen::Matrix<double, N, 1>> x0(X + frame.Node * N);
+  Eigen::Matrix<double, N, N> E;
+  for (int j = 0; j < N; ++j)
+  {
+    E.col(j) = Eigen::Map<const Eigen::Matrix<double, N, 1>>(X + frame.Neighbors[j] * N) - x0;
+  }
+  const Eigen::Map<const Eigen::Matrix<double, N, N, Eigen::RowMajor>> inverse(
+    frame.IdealEdgeInverse);
+  return E * inverse;
+}
+
+} // namespace hcs
