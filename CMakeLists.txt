@@ -9,6 +9,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# The VTK module and the plugin are shared libraries; hcs_core and hcs_cad stay static (see below).
+set(BUILD_SHARED_LIBS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -26,7 +28,10 @@ option(HCS_CORE_ONLY "Build only Filters/Core and its tests" OFF)
 
 # Warnings apply to the project's own code only (targets add this interface library).
 add_library(hcs_warnings INTERFACE)
-target_compile_options(hcs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+target_compile_options(hcs_warnings INTERFACE -Wall -Wextra -Wshadow)
+# VTK's class macros (vtkTypeMacro(...);) trip -Wpedantic, so only the VTK-free layers use it.
+add_library(hcs_pedantic INTERFACE)
+target_compile_options(hcs_pedantic INTERFACE -Wpedantic)
 
 # ---- dependencies ----------------------------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -44,7 +49,7 @@ include(cmake/FindGmshLibrary.cmake)
 # ParaView's CMake config asks for MPI's C component before it is found.
 find_package(MPI COMPONENTS C)
 find_package(ParaView 5.10 REQUIRED COMPONENTS
-  VTKExtensions::Core RemotingCore RemotingServerManager
+  VTKExtensionsCore RemotingCore RemotingServerManager
   OPTIONAL_COMPONENTS Python)
 find_package(Python3 COMPONENTS Interpreter Development)
 
@@ -89,7 +94,21 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/Applications/CMakeLists.txt")
 endif()
 
 if(HCS_BUILD_PARAVIEW_PLUGIN)
-  add_subdirectory(Plugin)
+  paraview_plugin_scan(
+    PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
+    PROVIDES_PLUGINS hcs_plugins
+    ENABLE_BY_DEFAULT ON
+    HIDE_PLUGINS_FROM_CACHE ON)
+  # The plugin lands in build/lib/paraview-plugins/HierarchicalCADSmoother/.
+  paraview_plugin_build(
+    PLUGINS ${hcs_plugins}
+    TARGET HierarchicalCADSmoother::Plugins
+    RUNTIME_DESTINATION "${CMAKE_INSTALL_BINDIR}"
+    LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
+    LIBRARY_SUBDIRECTORY "paraview-plugins"
+    INSTALL_EXPORT HierarchicalCADSmootherPlugins
+    CMAKE_DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/HierarchicalCADSmoother"
+    ADD_INSTALL_RPATHS ON)
 endif()
 
 include(cmake/ExportPackage.cmake)

@@ -14,4 +14,5 @@ vtk_module_add_module(HierarchicalCADSmoother::Filters
   CLASSES ${hcs_vtk_classes}
   SOURCES ${hcs_private_sources}
   PRIVATE_HEADERS ${hcs_private_headers})
-vtk_module_link(HierarchicalCADSmoother::Filters PRIVATE hcs_core hcs_cad Gmsh::Gmsh hcs_warnings)
+vtk_module_link(HierarchicalCADSmoother::Filters PRIVATE
+  "$<BUILD_INTERFACE:hcs_core>" "$<BUILD_INTERFACE:hcs_cad>" Gmsh::Gmsh "$<BUILD_INTERFACE:hcs_warnings>")

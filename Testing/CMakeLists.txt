@@ -57,7 +57,7 @@ set(hcs_py_env
   "HCS_DATA_DIR=${hcs_data_dir}"
   "HCS_TEST_OUTPUT_DIR=${hcs_test_output_dir}"
   "HCS_BINARY_DIR=${CMAKE_BINARY_DIR}"
-  "HCS_PLUGIN=$<$<TARGET_EXISTS:HierarchicalCADSmootherPlugin>:$<TARGET_FILE:HierarchicalCADSmootherPlugin>>")
+  "HCS_PLUGIN=$<$<TARGET_EXISTS:HierarchicalCADSmoother>:$<TARGET_FILE:HierarchicalCADSmoother>>")
 foreach(script IN LISTS pv_tests)
   get_filename_component(name "${script}" NAME_WE)
   add_test(NAME Python.${name} COMMAND ${HCS_PVPYTHON} --force-offscreen-rendering "${script}")

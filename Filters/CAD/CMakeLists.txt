@@ -2,9 +2,10 @@
 file(GLOB hcs_cad_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cxx")
 file(GLOB hcs_cad_headers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.h")
 add_library(hcs_cad STATIC ${hcs_cad_sources} ${hcs_cad_headers})
+set_target_properties(hcs_cad PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(hcs_cad PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
 target_include_directories(hcs_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_link_libraries(hcs_cad
   PUBLIC hcs_core
-  PRIVATE hcs_warnings TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo
+  PRIVATE hcs_warnings hcs_pedantic TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo
           TKShHealing TKXSBase TKSTEP TKIGES TKPrim TKBool TKBO)

@@ -1,0 +1,106 @@
+/**
+ * @class   vtkHierarchicalCADSmoother
+ * @brief   Untangles and smooths a mesh while its boundary nodes slide on the CAD model.
+ *
+ * The input is a vtkUnstructuredGrid whose point data classify every node on a CAD model read
+ * from CADFileName (STEP, IGES or BREP):
+ *  - `CADEntityDimension` (0 vertex, 1 curve, 2 surface, 3 volume interior),
+ *  - `CADEntityTag` (1-based index in TopExp::MapShapes of that dimension),
+ *  - `CADParametricCoordinates` (2 components: (t,0) on a curve, (u,v) on a surface).
+ * The array names are the defaults of input arrays 0, 1 and 2 (SetInputArrayToProcess).
+ *
+ * The filter minimizes the regularized shape distortion of the elements with a hierarchical
+ * non-linear Gauss-Seidel: curve nodes in t, then surface nodes in (u,v), then interior nodes in
+ * xyz, sweep after sweep. Only CAD-vertex nodes are fixed. Switching SmoothCurves and
+ * SmoothSurfaces off gives the classic fixed-boundary smoother.
+ *
+ * Output port 0: the smoothed grid, every input array kept, `CADParametricCoordinates` updated, and
+ * per-cell `Quality`, `Distortion`, `Inverted`. Output port 1: a vtkTable with the convergence
+ * history, one row per sweep. The input is never modified.
+ */
+#pragma once
+
+#include "hcsFiltersModule.h" // for export macro
+#include "vtkUnstructuredGridAlgorithm.h"
+
+class HCSFILTERS_EXPORT vtkHierarchicalCADSmoother : public vtkUnstructuredGridAlgorithm
+{
+public:
+  static vtkHierarchicalCADSmoother* New();
+  vtkTypeMacro(vtkHierarchicalCADSmoother, vtkUnstructuredGridAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// The CAD model (STEP .step/.stp, IGES .iges/.igs or BREP .brep/.brp). Required.
+  vtkSetStringMacro(CADFileName);
+  vtkGetStringMacro(CADFileName);
+  ///@}
+
+  ///@{
+  /// Convergence: sweeps stop when the largest node displacement of a sweep, divided by the
+  /// node's local element size, is below Tolerance. Default 1e-3.
+  vtkSetClampMacro(Tolerance, double, 0.0, 1.0);
+  vtkGetMacro(Tolerance, double);
+  ///@}
+
+  ///@{
+  /// Upper bound on the number of sweeps (Algorithm 1 iterations). Default 100.
+  vtkSetClampMacro(MaximumSweeps, int, 0, 1000000);
+  vtkGetMacro(MaximumSweeps, int);
+  ///@}
+
+  ///@{
+  /// When on (default), the regularization delta of h(sigma) is chosen from the mesh at every
+  /// sweep (tiny on valid meshes, larger when elements are inverted). When off, Delta is used.
+  vtkSetMacro(AutomaticDelta, bool);
+  vtkGetMacro(AutomaticDelta, bool);
+  vtkBooleanMacro(AutomaticDelta, bool);
+  vtkSetClampMacro(Delta, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(Delta, double);
+  ///@}
+
+  ///@{
+  /// Which stages of the hierarchical sweep run. All on by default; curves and surfaces off is the
+  /// classic fixed-boundary smoother.
+  vtkSetMacro(SmoothCurves, bool);
+  vtkGetMacro(SmoothCurves, bool);
+  vtkBooleanMacro(SmoothCurves, bool);
+  vtkSetMacro(SmoothSurfaces, bool);
+  vtkGetMacro(SmoothSurfaces, bool);
+  vtkBooleanMacro(SmoothSurfaces, bool);
+  vtkSetMacro(SmoothVolume, bool);
+  vtkGetMacro(SmoothVolume, bool);
+  vtkBooleanMacro(SmoothVolume, bool);
+  ///@}
+
+  ///@{
+  /// What to do when a node's parameters do not evaluate to its position on its CAD entity:
+  /// off (default) fails the request with a message naming the node; on recomputes the
+  /// parameters by projecting the node on its entity.
+  vtkSetMacro(ReprojectInvalidParameters, bool);
+  vtkGetMacro(ReprojectInvalidParameters, bool);
+  vtkBooleanMacro(ReprojectInvalidParameters, bool);
+  ///@}
+
+protected:
+  vtkHierarchicalCADSmoother();
+  ~vtkHierarchicalCADSmoother() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  char* CADFileName = nullptr;
+  double Tolerance = 1e-3;
+  int MaximumSweeps = 100;
+  bool AutomaticDelta = true;
+  double Delta = 1e-3;
+  bool SmoothCurves = true;
+  bool SmoothSurfaces = true;
+  bool SmoothVolume = true;
+  bool ReprojectInvalidParameters = false;
+
+private:
+  vtkHierarchicalCADSmoother(const vtkHierarchicalCADSmoother&) = delete;
+  void operator=(const vtkHierarchicalCADSmoother&) = delete;
+};

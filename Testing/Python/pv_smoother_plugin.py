@@ -1,0 +1,55 @@
+"""pvpython: load the plugin by path, run Hierarchical CAD Smoother on a tiny grid, check that a
+missing CAD file is an error (not a crash) and that a given CAD file lets the filter run."""
+import os
+import sys
+
+from paraview import servermanager
+from paraview.simple import LoadPlugin
+
+plugin = os.environ["HCS_PLUGIN"]
+data_dir = os.environ["HCS_DATA_DIR"]
+# Without `ns`, LoadPlugin adds the plugin's constructors to paraview.simple itself.
+LoadPlugin(plugin, remote=False)
+
+from paraview import simple  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkCommand  # noqa: E402
+from vtkmodules.vtkCommonDataModel import VTK_TETRA, vtkUnstructuredGrid  # noqa: E402
+from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
+
+assert hasattr(simple, "HierarchicalCADSmoother"), "plugin did not register the filter"
+
+# A one-tetrahedron grid made on the client and handed to the pipeline through a
+# PVTrivialProducer.
+points = vtkPoints()
+for p in [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]:
+    points.InsertNextPoint(p)
+grid = vtkUnstructuredGrid()
+grid.SetPoints(points)
+grid.InsertNextCell(VTK_TETRA, 4, [0, 1, 2, 3])
+producer = simple.TrivialProducer()
+producer.GetClientSideObject().SetOutput(grid)
+
+smoother = simple.HierarchicalCADSmoother(Input=producer)
+for name in ("CADFileName", "CADEntityDimension", "CADEntityTag", "CADParametricCoordinates",
+             "Tolerance", "MaximumSweeps", "AutomaticDelta", "Delta", "SmoothCurves",
+             "SmoothSurfaces", "SmoothVolume", "ReprojectInvalidParameters"):
+    assert smoother.GetProperty(name) is not None, "missing property " + name
+
+# No CAD file: the request must fail with an error message, and the process must survive.
+algorithm = smoother.GetClientSideObject()
+errors = []
+algorithm.AddObserver(vtkCommand.ErrorEvent, lambda o, e: errors.append(e))
+smoother.UpdatePipeline()
+assert errors, "no error was reported for a missing CAD file"
+assert algorithm.GetOutputDataObject(0).GetNumberOfPoints() == 0, "output produced without CAD file"
+print("missing CAD file rejected with", len(errors), "error event(s)")
+
+# With the bundled CAD file the plumbing runs through.
+smoother.CADFileName = os.path.join(data_dir, "tiny_box.step")
+errors.clear()
+smoother.UpdatePipeline()
+output = servermanager.Fetch(smoother)
+assert not errors, "unexpected error with a CAD file"
+assert output.GetNumberOfCells() == 1, output.GetNumberOfCells()
+print("filter ran with CAD file; cells:", output.GetNumberOfCells())
+sys.exit(0)
