@@ -1,9 +1,9 @@
 """fig1_face: the planar face of the paper's Fig. 1 analogue.
 
 A face in the plane z = 0 bounded by four spline edges; the bottom edge has an overhanging bump.
-Each edge is split into N intervals of equal length (gmsh's transfinite curve distribution is
-uniform in the curve parameter, not in arc length, so equalize_arc_length moves the curve nodes
-afterwards) and the face gets a transfinite (structured) mesh. The equal-length
+Each edge is split into N intervals of equal length (gmsh's transfinite curve mesh already is
+uniform in arc length; equalize_arc_length enforces it explicitly so the data do not depend on
+that) and the face gets a transfinite (structured) mesh. The equal-length
 boundary discretisation of the curved edges folds the transfinite interpolation: the quad mesh
 has inverted quads, which a smoother with fixed boundary nodes cannot repair (the point of Fig. 1).
 
@@ -54,8 +54,8 @@ def mesh(n, recombine):
 
 
 def equalize_arc_length():
-    """Moves the curve nodes to equal arc-length positions (recomputing xyz from t), so the
-    intervals have the same length whatever the spline's parametrisation speed."""
+    """Puts the curve nodes at equal arc-length positions (recomputing xyz from t), so the
+    intervals have the same length whatever the curve's parametrisation speed."""
     for _, c in gmsh.model.getEntities(1):
         tags, _, par = gmsh.model.mesh.getNodes(1, c, includeBoundary=False)
         t0, t1 = [b[0] for b in gmsh.model.getParametrizationBounds(1, c)]
