@@ -23,6 +23,7 @@
 #include "hcsRegularization.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include <cmath>

@@ -1,0 +1,203 @@
+#include "hcsDistortion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hcs
+{
+
+namespace
+{
+
+constexpr double Infinity = std::numeric_limits<double>::infinity();
+
+template<int N>
+double ObjectiveImpl(const ReferenceElement& ref, const double* X, double delta)
+{
+  double f = 0.0;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    const double eta = PointwiseDistortion<N>(QuadratureJacobian<N>(ref, X, q), delta);
+    if (!std::isfinite(eta))
+    {
+      return Infinity;
+    }
+    f += 0.5 * ref.Weight(q) * (eta - 1.0) * (eta - 1.0);
+  }
+  return f;
+}
+
+template<int N>
+double NodeDerivativesImpl(const ReferenceElement& ref,
+  const double* X,
+  int a,
+  double delta,
+  double* gradient,
+  double* hessian)
+{
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  Eigen::Map<Vector> g(gradient);
+  Eigen::Map<Eigen::Matrix<double, N, N, Eigen::RowMajor>> H(hessian);
+  g.setZero();
+  H.setZero();
+  double f = 0.0;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    const Matrix S = QuadratureJacobian<N>(ref, X, q);
+    double P, dP, d2P;
+    if (!DistortionDeterminantFactor<N>(S.determinant(), delta, P, dP, d2P))
+    {
+      g.setZero();
+      H.setZero();
+      return Infinity;
+    }
+    // Moving node a by u changes S by u b^T: see the header for the closed forms.
+    const Eigen::Map<const Vector> b(ref.IdealGradients(q) + a * N);
+    const double F = S.squaredNorm();
+    const Vector s = S * b;
+    const Vector c = Cofactor<N>(S) * b;
+    const double eta = F * P / N;
+    const Vector gradEta = (2.0 * P * s + F * dP * c) / N;
+    Matrix hessEta = (2.0 * P * b.squaredNorm() / N) * Matrix::Identity();
+    hessEta.noalias() += (2.0 * dP / N) * (s * c.transpose() + c * s.transpose());
+    hessEta.noalias() += (F * d2P / N) * (c * c.transpose());
+    const double w = ref.Weight(q);
+    const double e = eta - 1.0;
+    f += 0.5 * w * e * e;
+    g += (w * e) * gradEta;
+    H += w * (gradEta * gradEta.transpose() + e * hessEta);
+  }
+  return f;
+}
+
+template<int N>
+double MinimumDeterminantImpl(const ReferenceElement& ref, const double* X)
+{
+  double minimum = Infinity;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    minimum = std::min(minimum, QuadratureJacobian<N>(ref, X, q).determinant());
+  }
+  for (int k = 0; k < ref.NumberOfCornerFrames(); ++k)
+  {
+    minimum = std::min(minimum, CornerJacobian<N>(ref, X, k).determinant());
+  }
+  return minimum;
+}
+
+template<int N>
+double MinimumScaledJacobianImpl(const ReferenceElement& ref, const double* X)
+{
+  double minimum = Infinity;
+  for (int k = 0; k < ref.NumberOfCornerFrames(); ++k)
+  {
+    const CornerFrame& frame = ref.GetCornerFrame(k);
+    const Eigen::Map<const Eigen::Matrix<double, N, 1>> x0(X + frame.Node * N);
+    Eigen::Matrix<double, N, N> E;
+    double lengths = 1.0;
+    for (int j = 0; j < N; ++j)
+    {
+      E.col(j) = Eigen::Map<const Eigen::Matrix<double, N, 1>>(X + frame.Neighbors[j] * N) - x0;
+      lengths *= E.col(j).norm();
+    }
+    // A collapsed edge gives 0 (degenerate), not NaN.
+    const double scaled = lengths > 0.0 ? E.determinant() / lengths : 0.0;
+    minimum = std::min(minimum, scaled / frame.IdealScaledJacobian);
+  }
+  return minimum;
+}
+
+template<int N>
+ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
+{
+  ElementQuality result;
+  result.MinimumDeterminant = MinimumDeterminantImpl<N>(ref, X);
+  result.MinimumScaledJacobian = MinimumScaledJacobianImpl<N>(ref, X);
+  result.Inverted = !(result.MinimumDeterminant > 0.0);
+  if (result.Inverted)
+  {
+    result.Distortion = Infinity;
+    result.Quality = 0.0;
+    return result;
+  }
+  double sum = 0.0;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    const double eta = PointwiseDistortion<N>(QuadratureJacobian<N>(ref, X, q), 0.0);
+    sum += ref.Weight(q) * eta * eta;
+  }
+  // ||1||_e = 1 for the unit-measure ideal element (sum of weights is 1).
+  result.Distortion = std::sqrt(sum);
+  result.Quality = 1.0 / result.Distortion;
+  return result;
+}
+
+template<int N>
+double MeasureImpl(const ReferenceElement& ref, const double* X)
+{
+  double measure = 0.0;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    measure += ref.Weight(q) * QuadratureJacobian<N>(ref, X, q).determinant();
+  }
+  return measure;
+}
+
+template<int N>
+void CornerDistortionsImpl(const ReferenceElement& ref, const double* X, double* values)
+{
+  for (int k = 0; k < ref.NumberOfCornerFrames(); ++k)
+  {
+    values[k] = PointwiseDistortion<N>(CornerJacobian<N>(ref, X, k), 0.0);
+  }
+}
+
+} // namespace
+
+double ElementObjective(const ReferenceElement& ref, const double* X, double delta)
+{
+  return ref.Dimension() == 2 ? ObjectiveImpl<2>(ref, X, delta) : ObjectiveImpl<3>(ref, X, delta);
+}
+
+double ElementObjectiveNodeDerivatives(const ReferenceElement& ref,
+  const double* X,
+  int a,
+  double delta,
+  double* gradient,
+  double* hessian)
+{
+  return ref.Dimension() == 2 ? NodeDerivativesImpl<2>(ref, X, a, delta, gradient, hessian)
+                              : NodeDerivativesImpl<3>(ref, X, a, delta, gradient, hessian);
+}
+
+ElementQuality EvaluateElementQuality(const ReferenceElement& ref, const double* X)
+{
+  return ref.Dimension() == 2 ? QualityImpl<2>(ref, X) : QualityImpl<3>(ref, X);
+}
+
+double ElementMinimumDeterminant(const ReferenceElement& ref, const double* X)
+{
+  return ref.Dimension() == 2 ? MinimumDeterminantImpl<2>(ref, X)
+                              : MinimumDeterminantImpl<3>(ref, X);
+}
+
+double ElementMeasure(const ReferenceElement& ref, const double* X)
+{
+  return ref.Dimension() == 2 ? MeasureImpl<2>(ref, X) : MeasureImpl<3>(ref, X);
+}
+
+void CornerDistortions(const ReferenceElement& ref, const double* X, double* values)
+{
+  if (ref.Dimension() == 2)
+  {
+    CornerDistortionsImpl<2>(ref, X, values);
+  }
+  else
+  {
+    CornerDistortionsImpl<3>(ref, X, values);
+  }
+}
+
+} // namespace hcs

@@ -1,0 +1,136 @@
+#include "hcsMeshQuality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hcs
+{
+
+void GatherCellCoordinates(const MeshView& mesh, long long c, double* X)
+{
+  const ElementType type = mesh.Types[c];
+  const int dim = ElementDimension(type);
+  const long long begin = mesh.Offsets[c];
+  const int nodes = ElementNodeCount(type);
+  for (int i = 0; i < nodes; ++i)
+  {
+    const double* p = mesh.Points + 3 * mesh.Connectivity[begin + i];
+    if (dim == 2)
+    {
+      mesh.Frame.Project(p, X + 2 * i);
+    }
+    else
+    {
+      X[3 * i] = p[0];
+      X[3 * i + 1] = p[1];
+      X[3 * i + 2] = p[2];
+    }
+  }
+}
+
+QualityStatistics ComputeQualityStatistics(const double* quality,
+  const double* scaledJacobian,
+  const unsigned char* inverted,
+  long long count)
+{
+  QualityStatistics stats;
+  if (count <= 0)
+  {
+    return stats;
+  }
+  stats.Count = count;
+  stats.Minimum = std::numeric_limits<double>::infinity();
+  stats.Maximum = -std::numeric_limits<double>::infinity();
+  stats.MinimumScaledJacobian = std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  for (long long i = 0; i < count; ++i)
+  {
+    stats.Inverted += inverted[i] ? 1 : 0;
+    stats.Minimum = std::min(stats.Minimum, quality[i]);
+    stats.Maximum = std::max(stats.Maximum, quality[i]);
+    stats.MinimumScaledJacobian = std::min(stats.MinimumScaledJacobian, scaledJacobian[i]);
+    sum += quality[i];
+  }
+  stats.Mean = sum / count;
+  // Two-pass variance: qualities are in [0, 1], the second pass costs nothing and avoids the
+  // cancellation of the one-pass formula.
+  double squares = 0.0;
+  for (long long i = 0; i < count; ++i)
+  {
+    squares += (quality[i] - stats.Mean) * (quality[i] - stats.Mean);
+  }
+  stats.StandardDeviation = std::sqrt(squares / count);
+  return stats;
+}
+
+MeshQuality EvaluateMeshQuality(const MeshView& mesh)
+{
+  MeshQuality result;
+  const long long n = mesh.NumberOfCells;
+  result.Distortion.resize(n);
+  result.Quality.resize(n);
+  result.Inverted.resize(n);
+  result.MinimumScaledJacobian.resize(n);
+  result.MinimumDeterminant.resize(n);
+  double X[3 * 8];
+  // Per-type gathering for the statistics.
+  std::array<std::vector<double>, NumberOfElementTypes> q, sj;
+  std::array<std::vector<unsigned char>, NumberOfElementTypes> inv;
+  for (long long c = 0; c < n; ++c)
+  {
+    const ElementType type = mesh.Types[c];
+    GatherCellCoordinates(mesh, c, X);
+    const ElementQuality quality = EvaluateElementQuality(ReferenceElement::Get(type), X);
+    result.Distortion[c] = quality.Distortion;
+    result.Quality[c] = quality.Quality;
+    result.Inverted[c] = quality.Inverted ? 1 : 0;
+    result.MinimumScaledJacobian[c] = quality.MinimumScaledJacobian;
+    result.MinimumDeterminant[c] = quality.MinimumDeterminant;
+    const int t = static_cast<int>(type);
+    q[t].push_back(quality.Quality);
+    sj[t].push_back(quality.MinimumScaledJacobian);
+    inv[t].push_back(result.Inverted[c]);
+  }
+  for (int t = 0; t < NumberOfElementTypes; ++t)
+  {
+    result.PerType[t] = ComputeQualityStatistics(
+      q[t].data(), sj[t].data(), inv[t].data(), static_cast<long long>(q[t].size()));
+  }
+  result.Overall = ComputeQualityStatistics(
+    result.Quality.data(), result.MinimumScaledJacobian.data(), result.Inverted.data(), n);
+  return result;
+}
+
+bool ComputeMeshPlanarFrame(const MeshView& mesh, PlanarFrame& frame)
+{
+  frame = PlanarFrame();
+  Eigen::Vector3d area = Eigen::Vector3d::Zero();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  long long count = 0;
+  for (long long c = 0; c < mesh.NumberOfCells; ++c)
+  {
+    const ElementType type = mesh.Types[c];
+    if (ElementDimension(type) != 2)
+    {
+      continue;
+    }
+    const int nodes = ElementNodeCount(type);
+    const double* vertices[4];
+    for (int i = 0; i < nodes; ++i)
+    {
+      vertices[i] = mesh.Points + 3 * mesh.Connectivity[mesh.Offsets[c] + i];
+      centroid += Eigen::Map<const Eigen::Vector3d>(vertices[i]);
+      ++count;
+    }
+    area += PolygonVectorArea(vertices, nodes);
+  }
+  if (count == 0 || !(area.norm() > 0.0))
+  {
+    return false;
+  }
+  frame = PlanarFrame::FromNormal(area, centroid / static_cast<double>(count));
+  return true;
+}
+
+} // namespace hcs
