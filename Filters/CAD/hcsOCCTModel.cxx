@@ -11,6 +11,8 @@
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <Bnd_Box.hxx>
+#include <Extrema_ExtPC.hxx>
+#include <Extrema_POnCurv.hxx>
 #include <Geom2d_Curve.hxx>
 #include <Geom_Surface.hxx>
 #include <IFSelect_ReturnStatus.hxx>
@@ -571,28 +573,49 @@ bool OCCTModel::ProjectOnCurve(int tag, const double p[3], double& t, double& di
   }
   try
   {
-    // ShapeAnalysis_Curve works on the adaptor, i.e. on the edge's own range, and falls back to
-    // the end points when the foot of the perpendicular is outside it.
-    gp_Pnt foot;
-    double param = e->Range.Min;
-    ShapeAnalysis_Curve analysis;
-    double best = analysis.Project(e->Curve, point, Precision::Confusion(), foot, param, false);
-    // Guard against a local minimum: the end points are always candidates.
-    for (double end : { e->Range.Min, e->Range.Max })
+    // All extrema of the distance restricted to the edge range (Extrema_ExtPC on the adaptor),
+    // plus the two end points, which are the answer whenever the perpendicular foot lies beyond
+    // the edge (the underlying curve of a line edge is infinite).
+    const double tMin = e->Range.Min, tMax = e->Range.Max;
+    double bestSquare = std::numeric_limits<double>::infinity();
+    double param = tMin;
+    Extrema_ExtPC extrema(point, e->Curve, tMin, tMax);
+    if (extrema.IsDone())
     {
-      const double dEnd = point.Distance(e->Curve.Value(end));
-      if (dEnd < best)
+      for (int i = 1; i <= extrema.NbExt(); ++i)
       {
-        best = dEnd;
+        const double d2 = extrema.SquareDistance(i);
+        if (d2 < bestSquare)
+        {
+          bestSquare = d2;
+          param = extrema.Point(i).Parameter();
+        }
+      }
+    }
+    if (!std::isfinite(bestSquare))
+    {
+      // Extrema can fail on odd curves; ShapeAnalysis_Curve is the robust (slower) fallback.
+      gp_Pnt foot;
+      ShapeAnalysis_Curve analysis;
+      analysis.Project(e->Curve, point, Precision::Confusion(), foot, param, true);
+      param = std::min(std::max(param, tMin), tMax);
+      bestSquare = point.SquareDistance(e->Curve.Value(param));
+    }
+    for (double end : { tMin, tMax })
+    {
+      const double d2 = point.SquareDistance(e->Curve.Value(end));
+      if (d2 < bestSquare)
+      {
+        bestSquare = d2;
         param = end;
       }
     }
-    if (!std::isfinite(best))
+    if (!std::isfinite(bestSquare))
     {
       return false;
     }
     t = param;
-    distance = best;
+    distance = std::sqrt(bestSquare);
     return true;
   }
   catch (const Standard_Failure&)
