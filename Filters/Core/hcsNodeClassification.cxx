@@ -1,7 +1,9 @@
 #include "hcsNodeClassification.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace hcs
@@ -58,6 +60,15 @@ public:
     }
   }
 
+  void Warn(long long node, int dim, int tag, double distance, const std::string& message)
+  {
+    ++this->Report.WarningCount;
+    if (this->Report.Warnings.size() < NodeClassificationReport::MaximumKeptIssues)
+    {
+      this->Report.Warnings.push_back({ node, dim, tag, distance, message });
+    }
+  }
+
 private:
   NodeClassificationReport& Report;
 };
@@ -69,7 +80,96 @@ std::string NodeLabel(long long node, int dim, int tag)
   return s.str();
 }
 
+double Dot(const double a[3], const double b[3])
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
 } // namespace
+
+bool ProjectOnUntrimmedSurface(const GeometryModel& model,
+  int tag,
+  const double p[3],
+  double& u,
+  double& v,
+  double& distance)
+{
+  // Newton on f(u,v) = |S(u,v) - p|^2 / 2 with the exact Hessian where it is positive definite,
+  // Gauss-Newton (J^T J, damped) where it is not (far from the foot or near a singular point),
+  // and a backtracking line search on f so every accepted step decreases the distance.
+  const double scale = model.ModelSize();
+  double s[3], su[3], sv[3], suu[3], suv[3], svv[3];
+  auto residual = [&](double a, double b, double r[3])
+  {
+    double q[3];
+    model.SurfaceD2(tag, a, b, q, nullptr, nullptr, nullptr, nullptr, nullptr);
+    r[0] = q[0] - p[0];
+    r[1] = q[1] - p[1];
+    r[2] = q[2] - p[2];
+    return 0.5 * Dot(r, r);
+  };
+  bool converged = false;
+  for (int iteration = 0; iteration < 60 && !converged; ++iteration)
+  {
+    model.SurfaceD2(tag, u, v, s, su, sv, suu, suv, svv);
+    const double r[3] = { s[0] - p[0], s[1] - p[1], s[2] - p[2] };
+    const double f = 0.5 * Dot(r, r);
+    const double g[2] = { Dot(su, r), Dot(sv, r) };
+    const double a = Dot(su, su), b = Dot(su, sv), c = Dot(sv, sv);
+    // Stationary: the residual is normal to both tangents (relative to their lengths).
+    if (std::abs(g[0]) <= 1e-13 * scale * (std::sqrt(a) + 1e-300) &&
+        std::abs(g[1]) <= 1e-13 * scale * (std::sqrt(c) + 1e-300))
+    {
+      converged = true;
+      break;
+    }
+    double h00 = a + Dot(suu, r), h01 = b + Dot(suv, r), h11 = c + Dot(svv, r);
+    if (!(h00 > 0 && h11 > 0 && h00 * h11 - h01 * h01 > 1e-14 * (a * c + 1e-300)))
+    {
+      const double damping = 1e-9 * (a + c) + 1e-300;
+      h00 = a + damping;
+      h01 = b;
+      h11 = c + damping;
+    }
+    const double det = h00 * h11 - h01 * h01;
+    if (!(std::abs(det) > 0) || !std::isfinite(det))
+    {
+      break;
+    }
+    const double du = -(h11 * g[0] - h01 * g[1]) / det;
+    const double dv = -(-h01 * g[0] + h00 * g[1]) / det;
+    double step = 1.0;
+    bool decreased = false;
+    for (int k = 0; k < 30; ++k, step *= 0.5)
+    {
+      double rt[3];
+      const double ft = residual(u + step * du, v + step * dv, rt);
+      if (std::isfinite(ft) && ft <= f)
+      {
+        decreased = true;
+        break;
+      }
+    }
+    if (!decreased)
+    {
+      converged = true; // no descent left: f is at a (numerical) minimum
+      break;
+    }
+    u += step * du;
+    v += step * dv;
+    // Displacement on the surface below round-off of the model size: done.
+    const double moved = std::sqrt(a) * std::abs(step * du) + std::sqrt(c) * std::abs(step * dv);
+    if (moved <= 1e-15 * scale)
+    {
+      converged = true;
+    }
+  }
+  u = WrapParameter(model.SurfaceURange(tag), u);
+  v = WrapParameter(model.SurfaceVRange(tag), v);
+  double r[3];
+  distance = std::sqrt(2.0 * residual(u, v, r));
+  return converged && std::isfinite(distance);
+}
 
 double WrapParameter(const ParameterRange& range, double t)
 {
@@ -109,6 +209,11 @@ std::string NodeClassificationReport::Summary() const
       s << "; " << this->Reprojected << " node(s) had their parameters recomputed by projection";
     }
     s << ".";
+    if (this->WarningCount > 0)
+    {
+      s << " " << this->WarningCount << " surface node(s) lie outside their trimmed face (on its"
+        << " surface), e.g. " << this->Warnings.front().Message << ".";
+    }
     return s.str();
   }
   s << "Node classification is invalid: " << this->IssueCount << " node(s) with issues"
@@ -132,6 +237,10 @@ std::string NodeClassificationReport::Summary() const
       s << "; ... and " << (this->IssueCount - static_cast<long long>(shown)) << " more";
     }
     s << ".";
+  }
+  if (this->WarningCount > 0)
+  {
+    s << " Also " << this->WarningCount << " surface node(s) outside their trimmed face.";
   }
   return s.str();
 }
@@ -200,11 +309,16 @@ NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
 
     // Curve or surface node: check the given parameters, unless there are none.
     std::string problem;
-    double given = 0.0;
     if (!parametersMissing)
     {
+      bool evaluated = false;
+      bool outsideFace = false;
       double p[3];
-      if (dim == 1)
+      if (!std::isfinite(par[0]) || !std::isfinite(par[1]))
+      {
+        problem = "its parameters are not finite";
+      }
+      else if (dim == 1)
       {
         const ParameterRange r = model.CurveRange(t);
         if (!ParameterInRange(r, par[0], RangeSlack(r)))
@@ -217,41 +331,44 @@ NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
         else
         {
           model.CurveD2(t, par[0], p, nullptr, nullptr);
+          evaluated = true;
         }
       }
       else
       {
+        // Outside the trimmed face is checked but only a warning (see the header); the distance
+        // to the surface point decides whether the parameters belong to the node.
         const ParameterRange ru = model.SurfaceURange(t);
         const ParameterRange rv = model.SurfaceVRange(t);
-        if (!ParameterInRange(ru, par[0], RangeSlack(ru)) ||
-            !ParameterInRange(rv, par[1], RangeSlack(rv)))
-        {
-          std::ostringstream m;
-          m << "parameters (u,v)=(" << par[0] << ", " << par[1] << ") are outside the face's UV"
-            << " bounds [" << ru.Min << ", " << ru.Max << "]x[" << rv.Min << ", " << rv.Max << "]";
-          problem = m.str();
-        }
-        else if (!model.SurfaceContains(t, par[0], par[1]))
-        {
-          std::ostringstream m;
-          m << "parameters (u,v)=(" << par[0] << ", " << par[1] << ") are outside the trimmed face";
-          problem = m.str();
-        }
-        else
-        {
-          model.SurfaceD2(t, par[0], par[1], p, nullptr, nullptr, nullptr, nullptr, nullptr);
-        }
+        outsideFace = !ParameterInRange(ru, par[0], RangeSlack(ru)) ||
+                      !ParameterInRange(rv, par[1], RangeSlack(rv)) ||
+                      !model.SurfaceContains(t, par[0], par[1]);
+        model.SurfaceD2(t, par[0], par[1], p, nullptr, nullptr, nullptr, nullptr, nullptr);
+        evaluated = true;
       }
-      if (problem.empty())
+      double given = 0.0;
+      if (evaluated)
       {
         given = Distance(x, p);
         if (given <= tolerance)
         {
           report.MaximumDistance = std::max(report.MaximumDistance, given);
+          if (outsideFace)
+          {
+            std::ostringstream m;
+            m << NodeLabel(i, dim, t) << ": (u,v)=(" << par[0] << ", " << par[1]
+              << ") is on the surface but outside the trimmed face";
+            issues.Warn(i, dim, t, given, m.str());
+          }
           continue;
         }
         std::ostringstream m;
-        m << "its parameters evaluate to a point " << given << " away from the node";
+        m << "its parameters " << (dim == 1 ? "t=" : "(u,v)=") << par[0];
+        if (dim == 2)
+        {
+          m << ", " << par[1];
+        }
+        m << " evaluate to a point " << given << " away from the node";
         problem = m.str();
       }
       if (policy == InvalidParameterPolicy::Fail)
@@ -263,18 +380,50 @@ NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
     }
 
     // Reproject (policy, or no parameters at all).
-    double distance = 0.0;
-    bool ok = false;
+    double distance = std::numeric_limits<double>::infinity();
     double q[2] = { 0.0, 0.0 };
+    bool outsideFace = false;
     if (dim == 1)
     {
-      ok = model.ProjectOnCurve(t, x, q[0], distance);
+      if (!model.ProjectOnCurve(t, x, q[0], distance))
+      {
+        distance = std::numeric_limits<double>::infinity();
+      }
     }
     else
     {
-      ok = model.ProjectOnSurface(t, x, q[0], q[1], distance);
+      if (!model.ProjectOnSurface(t, x, q[0], q[1], distance))
+      {
+        distance = std::numeric_limits<double>::infinity();
+      }
+      if (!(distance <= tolerance))
+      {
+        // The node may be on the surface but outside the trimmed face (tangled input): the
+        // trimmed projection then lands on the face boundary, the nearest point of the surface
+        // is beyond it. Newton from the boundary foot, and from the given parameters.
+        std::vector<std::array<double, 2>> starts;
+        if (std::isfinite(distance))
+        {
+          starts.push_back({ q[0], q[1] });
+        }
+        if (!parametersMissing && std::isfinite(par[0]) && std::isfinite(par[1]))
+        {
+          starts.push_back({ par[0], par[1] });
+        }
+        for (const auto& start : starts)
+        {
+          double a = start[0], b = start[1], d = 0.0;
+          if (ProjectOnUntrimmedSurface(model, t, x, a, b, d) && d < distance)
+          {
+            q[0] = a;
+            q[1] = b;
+            distance = d;
+            outsideFace = true;
+          }
+        }
+      }
     }
-    if (!ok || !std::isfinite(distance))
+    if (!std::isfinite(distance))
     {
       issues.Add(i,
         dim,
@@ -298,6 +447,13 @@ NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
         m << " (" << problem << ")";
       }
       issues.Add(i, dim, t, distance, m.str());
+    }
+    else if (outsideFace)
+    {
+      std::ostringstream m;
+      m << NodeLabel(i, dim, t) << ": projected to (u,v)=(" << q[0] << ", " << q[1]
+        << "), on the surface but outside the trimmed face";
+      issues.Warn(i, dim, t, distance, m.str());
     }
   }
   return report;

@@ -41,7 +41,13 @@ struct NodeClassificationReport
   long long Reprojected = 0;  ///< nodes whose parameters were recomputed by projection
   std::vector<NodeClassificationIssue> Issues; ///< the first MaximumKeptIssues issues
   long long IssueCount = 0;                    ///< all issues, including those not kept
-  double Tolerance = 0.0;                      ///< absolute tolerance used (relative * ModelSize)
+  /// Not errors: surface nodes that lie on the face's underlying surface (within the tolerance)
+  /// but outside the trimmed face or its UV bounds. A tangled input mesh has such nodes (the
+  /// overhanging bump of the paper's Fig. 1 and Table 2 models), and untangling moves them back;
+  /// rejecting them would reject exactly the meshes the smoother is for.
+  std::vector<NodeClassificationIssue> Warnings; ///< the first MaximumKeptIssues warnings
+  long long WarningCount = 0;
+  double Tolerance = 0.0; ///< absolute tolerance used (relative * ModelSize)
 
   static constexpr std::size_t MaximumKeptIssues = 20;
 
@@ -57,10 +63,16 @@ struct NodeClassificationReport
 /// doubles; the caller should warn the user that parameters were recomputed).
 ///
 /// Checks: dimension in 0..3; tag in 1..NumberOfEntities(dim) (dimension 3 only when the model has
-/// solids; otherwise any positive tag is accepted for interior nodes); vertex nodes lie on their
-/// CAD vertex; curve/surface nodes' parameters are inside the edge range / trimmed face (periodic
-/// directions wrap) and evaluate to the node position. All distances are compared with
-/// relativeTolerance * model.ModelSize().
+/// solids; otherwise any tag is accepted for interior nodes); vertex nodes lie on their CAD
+/// vertex; curve nodes' parameters are inside the edge range (periodic ranges wrap) and evaluate to
+/// the node position; surface nodes' parameters evaluate to the node position, and a node outside
+/// the trimmed face (but on its surface) is a warning, not an issue (see Warnings). All distances
+/// are compared with relativeTolerance * model.ModelSize().
+///
+/// Reprojection (policy Reproject for bad parameters, or all nodes when parametersMissing): curve
+/// nodes by ProjectOnCurve; surface nodes by ProjectOnSurface (trimmed face) and, when that foot is
+/// farther than the tolerance, by Newton on the untrimmed surface from there (a node outside the
+/// face, see Warnings). A node still farther than the tolerance is an issue.
 NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
   const double* points,
   long long numberOfNodes,
@@ -70,6 +82,17 @@ NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
   bool parametersMissing,
   InvalidParameterPolicy policy,
   double relativeTolerance = 1e-6);
+
+/// Nearest point of the untrimmed surface `tag` to p by Newton's method on |S(u,v) - p|^2,
+/// starting from (u,v) (updated in place; periodic directions wrapped). Used when the node is
+/// outside the trimmed face, where GeometryModel::ProjectOnSurface answers with the face boundary.
+/// Returns false if the iteration did not converge; `distance` receives |S(u,v) - p|.
+bool ProjectOnUntrimmedSurface(const GeometryModel& model,
+  int tag,
+  const double p[3],
+  double& u,
+  double& v,
+  double& distance);
 
 /// Maps t into [range.Min, range.Max] for a periodic range (unchanged otherwise).
 double WrapParameter(const ParameterRange& range, double t);
