@@ -1,0 +1,156 @@
+#include "hcsLocalObjective.h"
+
+#include "hcsDistortion.h"
+#include "hcsReferenceElement.h"
+
+namespace hcs
+{
+
+namespace
+{
+// Largest linear element: the hexahedron, 8 nodes of 3 coordinates.
+constexpr int MaximumElementCoordinates = 8 * 3;
+} // namespace
+
+LocalObjective::LocalObjective(const SmoothingMesh& mesh,
+  const SmoothingTopology& topology,
+  const double* coordinates,
+  const PlanarFrame* plane)
+  : Mesh_(&mesh)
+  , Topology_(&topology)
+  , Coordinates_(coordinates)
+  , Plane_(plane)
+  , Dimension_(mesh.Dimension)
+{
+}
+
+void LocalObjective::ToElementCoordinates(const double x[3], double* y) const
+{
+  if (Dimension_ == 2)
+  {
+    Plane_->Project(x, y);
+  }
+  else
+  {
+    y[0] = x[0];
+    y[1] = x[1];
+    y[2] = x[2];
+  }
+}
+
+int LocalObjective::GatherCell(long long cell, int a, const double* y, double* X) const
+{
+  const auto c = static_cast<std::size_t>(cell);
+  const long long begin = Mesh_->CellOffsets[c];
+  const int count = static_cast<int>(Mesh_->CellOffsets[c + 1] - begin);
+  const long long* nodes = Mesh_->CellConnectivity.data() + begin;
+  const int d = Dimension_;
+  for (int i = 0; i < count; ++i)
+  {
+    const double* source = (i == a) ? y : Coordinates_ + d * nodes[i];
+    for (int k = 0; k < d; ++k)
+    {
+      X[d * i + k] = source[k];
+    }
+  }
+  return count;
+}
+
+double LocalObjective::Value(long long node, const double x[3]) const
+{
+  double y[3];
+  ToElementCoordinates(x, y);
+  double X[MaximumElementCoordinates];
+  double value = 0.0;
+  const auto n = static_cast<std::size_t>(node);
+  for (long long k = Topology_->NodeCellOffsets[n]; k < Topology_->NodeCellOffsets[n + 1]; ++k)
+  {
+    const auto slot = static_cast<std::size_t>(k);
+    const long long cell = Topology_->NodeCells[slot];
+    GatherCell(cell, Topology_->NodeLocalIndex[slot], y, X);
+    value += ElementObjective(*Topology_->CellReference[static_cast<std::size_t>(cell)], X, Delta_);
+  }
+  return value;
+}
+
+double LocalObjective::Derivatives(long long node,
+  const double x[3],
+  double gradient[3],
+  double hessian[9]) const
+{
+  double y[3];
+  ToElementCoordinates(x, y);
+  double X[MaximumElementCoordinates];
+  const int d = Dimension_;
+  double g[3] = { 0, 0, 0 };
+  double H[9] = { 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+  double value = 0.0;
+  const auto n = static_cast<std::size_t>(node);
+  for (long long k = Topology_->NodeCellOffsets[n]; k < Topology_->NodeCellOffsets[n + 1]; ++k)
+  {
+    const auto slot = static_cast<std::size_t>(k);
+    const long long cell = Topology_->NodeCells[slot];
+    const int a = Topology_->NodeLocalIndex[slot];
+    GatherCell(cell, a, y, X);
+    double ge[3];
+    double he[9];
+    value += ElementObjectiveNodeDerivatives(
+      *Topology_->CellReference[static_cast<std::size_t>(cell)], X, a, Delta_, ge, he);
+    for (int i = 0; i < d; ++i)
+    {
+      g[i] += ge[i];
+      for (int j = 0; j < d; ++j)
+      {
+        H[d * i + j] += he[d * i + j];
+      }
+    }
+  }
+  if (d == 3)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      gradient[i] = g[i];
+    }
+    for (int i = 0; i < 9; ++i)
+    {
+      hessian[i] = H[i];
+    }
+    return value;
+  }
+  // Lift in-plane derivatives to xyz: grad_x = P g, H_x = P H P^T with P = [e1 e2].
+  const Eigen::Vector3d* e[2] = { &Plane_->U, &Plane_->V };
+  for (int i = 0; i < 3; ++i)
+  {
+    gradient[i] = (*e[0])(i)*g[0] + (*e[1])(i)*g[1];
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      double sum = 0.0;
+      for (int p = 0; p < 2; ++p)
+      {
+        for (int q = 0; q < 2; ++q)
+        {
+          sum += (*e[p])(i)*H[2 * p + q] * (*e[q])(j);
+        }
+      }
+      hessian[3 * i + j] = sum;
+    }
+  }
+  return value;
+}
+
+double LocalObjective::GlobalValue() const
+{
+  double X[MaximumElementCoordinates];
+  double value = 0.0;
+  for (long long c = 0; c < Mesh_->NumberOfCells(); ++c)
+  {
+    GatherCell(c, -1, nullptr, X);
+    value += ElementObjective(*Topology_->CellReference[static_cast<std::size_t>(c)], X, Delta_);
+  }
+  return value;
+}
+
+} // namespace hcs

@@ -1,0 +1,67 @@
+// The local objective f_v of Eq. (7): the sum of the element objectives of the cells around one
+// node, as a function of that node's position only (all other nodes held where they are).
+//
+// The node solvers minimise f_v composed with a parameterization (identity for interior
+// nodes, a curve for edge nodes, a surface for face nodes). To keep the chain rule in one place,
+// f_v is always exposed as a function of the node's xyz position with its xyz gradient and
+// Hessian, whatever the mesh dimension:
+// - volume meshes evaluate elements directly in xyz;
+// - planar 2D meshes evaluate elements in the in-plane coordinates y = P^T (x - o) of one
+//   orthonormal PlanarFrame of the mesh (P = [U V], 3x2); then grad_x f = P grad_y f and H_x = P
+//   H_y P^T, so a curve or surface chain rule applied to the xyz derivatives equals the same chain
+//   rule applied to the projected derivatives (P^T gamma', P^T phi_u, ...).
+#pragma once
+
+#include "hcsPlanarFrame.h"
+#include "hcsSmoothingMesh.h"
+
+namespace hcs
+{
+
+/// Evaluates f_v and its derivatives for any node of a mesh. Holds pointers only: the working
+/// coordinates are owned by the caller and may change between calls (Gauss-Seidel).
+class LocalObjective
+{
+public:
+  /// coordinates: mesh.Dimension doubles per node, the element coordinates (xyz for volume
+  /// meshes, in-plane coordinates of `plane` for 2D meshes). `plane` is used only when
+  /// mesh.Dimension == 2. All referenced objects must outlive this object.
+  LocalObjective(const SmoothingMesh& mesh,
+    const SmoothingTopology& topology,
+    const double* coordinates,
+    const PlanarFrame* plane);
+
+  void SetDelta(double delta) { Delta_ = delta; }
+  double Delta() const { return Delta_; }
+
+  /// f_v with node `node` moved to xyz position x (other nodes at the working coordinates).
+  double Value(long long node, const double x[3]) const;
+
+  /// f_v, its xyz gradient (3) and xyz Hessian (3x3 row-major) at position x.
+  double Derivatives(long long node,
+    const double x[3],
+    double gradient[3],
+    double hessian[9]) const;
+
+  /// The mesh-dimension coordinates of a position (xyz, or its in-plane projection).
+  void ToElementCoordinates(const double x[3], double* y) const;
+
+  /// Sum of the element objectives of all cells at the working coordinates (the global f).
+  double GlobalValue() const;
+
+  /// Fills X (node-major element coordinates) for cell `cell`, replacing the node of local index
+  /// `a` (if a >= 0) by y. Returns the number of nodes.
+  int GatherCell(long long cell, int a, const double* y, double* X) const;
+
+  int ElementCoordinateDimension() const { return Dimension_; }
+
+private:
+  const SmoothingMesh* Mesh_;
+  const SmoothingTopology* Topology_;
+  const double* Coordinates_;
+  const PlanarFrame* Plane_;
+  int Dimension_;
+  double Delta_ = 0.0;
+};
+
+} // namespace hcs
