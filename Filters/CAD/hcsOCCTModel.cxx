@@ -21,6 +21,7 @@
 #include <IGESControl_Writer.hxx>
 #include <Precision.hxx>
 #include <STEPControl_Reader.hxx>
+#include <ShapeAnalysis.hxx>
 #include <STEPControl_Writer.hxx>
 #include <ShapeAnalysis_Curve.hxx>
 #include <ShapeAnalysis_Surface.hxx>
@@ -378,7 +379,10 @@ bool OCCTModel::Internals::BuildCaches(std::string& error)
       f.Tolerance = BRep_Tool::Tolerance(f.Face);
       f.Surface.Initialize(f.Face, true);
       double umin = 0, umax = 0, vmin = 0, vmax = 0;
-      BRepTools::UVBounds(f.Face, umin, umax, vmin, vmax);
+      // Exact bounds of the trimming loops' pcurves. BRepTools::UVBounds boxes the pcurves'
+      // control polygons, which for B-spline pcurves can be 30% wider than the face; gmsh
+      // reports these exact bounds too, so mesh parameters and ranges agree.
+      ShapeAnalysis::GetFaceUVBounds(f.Face, umin, umax, vmin, vmax);
       f.U = { umin, umax, false };
       f.V = { vmin, vmax, false };
       // Same rule as for edges: periodic only if the face spans the whole period (a full
