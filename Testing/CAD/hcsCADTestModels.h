@@ -16,6 +16,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace hcs_test
@@ -130,7 +131,22 @@ inline std::string ModelFile(const std::string& name, const std::string& ext)
   {
     return it->second;
   }
-  const std::string path = OutputPath("hcs_model_" + key);
+  // The process id keeps parallel test processes (ctest -j) from writing each other's files;
+  // the files are removed when the process exits.
+  static struct Cleanup
+  {
+    std::vector<std::string> Files;
+    ~Cleanup()
+    {
+      for (const std::string& file : this->Files)
+      {
+        std::remove(file.c_str());
+      }
+    }
+  } cleanup;
+  const std::string path =
+    OutputPath("hcs_model_" + std::to_string(static_cast<long>(::getpid())) + "_" + key);
+  cleanup.Files.push_back(path);
   if (ext == "brep" || ext == "step")
   {
     BuildInGmsh(name);
