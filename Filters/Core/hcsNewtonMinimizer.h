@@ -91,6 +91,26 @@ bool ModifiedNewtonDirection(const Eigen::Matrix<double, K, K>& H,
   }
 }
 
+/// True when the symmetric matrix H is (numerically) positive definite.
+template<int K>
+bool IsPositiveDefinite(const Eigen::Matrix<double, K, K>& H)
+{
+  if (!H.allFinite())
+  {
+    return false;
+  }
+  if constexpr (K == 1)
+  {
+    return H(0, 0) > 0.0;
+  }
+  else
+  {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, K, K>> eigen;
+    eigen.computeDirect(H, Eigen::EigenvaluesOnly);
+    return eigen.eigenvalues().minCoeff() > 0.0;
+  }
+}
+
 /// Minimises problem.Value over q starting at q (updated in place), decreasing from `value`
 /// (the value at q on entry; updated). Problem provides:
 ///   static constexpr int Unknowns;
@@ -205,6 +225,13 @@ NewtonStatistics MinimizeNewton(const Problem& problem,
     bool progress = false;
     if (ModifiedNewtonDirection<K>(H, g, options.EigenvalueFloor, p))
     {
+      // A Newton step below the tolerance means the point is at its local minimum to within
+      // that tolerance: stop instead of line-searching on rounding noise (at an optimal mesh
+      // this is what almost every visit does, so it sets the cost of the final sweeps).
+      if ((J * p).norm() < options.StepTolerance * localSize && IsPositiveDefinite<K>(H))
+      {
+        break;
+      }
       capStep(p, maximumStep);
       const double slope = g.dot(p);
       if (slope < 0.0)

@@ -220,16 +220,17 @@ public:
   MappedObjective(const LocalObjective& objective, long long node, const Map& map)
     : Objective(objective)
     , Node(node)
-    , Parameterization(map)
+    , Parameterization_(map)
   {
   }
 
-  bool Normalize(Vector& q) const { return Parameterization.Normalize(q); }
-  void LimitStep(Vector& p) const { Parameterization.LimitStep(p); }
+  const Map& Parameterization() const { return Parameterization_; }
+  bool Normalize(Vector& q) const { return Parameterization_.Normalize(q); }
+  void LimitStep(Vector& p) const { Parameterization_.LimitStep(p); }
 
   double Value(const Vector& q, double x[3]) const
   {
-    Parameterization.Point(q, x);
+    Parameterization_.Point(q, x);
     return Objective.Value(Node, x);
   }
 
@@ -242,7 +243,7 @@ public:
     double x[3]) const
   {
     std::array<Matrix, 3> D2;
-    Parameterization.Derivatives(q, x, J, D2);
+    Parameterization_.Derivatives(q, x, J, D2);
     double gx[3];
     double hx[9];
     const double value = Objective.Derivatives(Node, x, gx, hx);
@@ -261,7 +262,7 @@ public:
 private:
   const LocalObjective& Objective;
   long long Node;
-  Map Parameterization;
+  Map Parameterization_;
 };
 
 // Common driver: start at q0 (whose image may differ slightly from the stored position), and
@@ -288,7 +289,12 @@ NodeSolveResult Solve(const LocalObjective& objective,
     return result; // the stored parameters are outside the domain: leave the node alone
   }
   double x[3];
-  double value = problem.Value(q, x);
+  double value = result.InitialValue;
+  problem.Parameterization().Point(q, x);
+  if (x[0] != position[0] || x[1] != position[1] || x[2] != position[2])
+  {
+    value = objective.Value(node, x); // the parameters' image is not bit-identical: re-evaluate
+  }
   result.Statistics = MinimizeNewton(problem, q, value, x, localSize, options);
   if (result.Statistics.Iterations > 0 && value < result.InitialValue)
   {
