@@ -1,0 +1,95 @@
+/**
+ * @class   vtkGmshCADMeshReader
+ * @brief   Reads a Gmsh mesh (.msh) with the CAD classification of its nodes.
+ *
+ * The file is read with the Gmsh API (not a parser of our own), so every format version gmsh
+ * reads works, ASCII or binary. Every node is stored by gmsh on its lowest-dimensional model
+ * entity; the output vtkUnstructuredGrid carries that classification as point data:
+ *  - `CADEntityDimension` (int: 0 vertex, 1 curve, 2 surface, 3 volume interior),
+ *  - `CADEntityTag` (int: gmsh's entity tag, which for a mesh of a STEP file read by gmsh is the
+ *    1-based index of the entity in TopExp::MapShapes),
+ *  - `CADParametricCoordinates` (double, 2 components: (t,0) on a curve, (u,v) on a surface,
+ *    (0,0) otherwise; taken from the file, so it should be written with Mesh.SaveParametric=1),
+ *  - `GmshNodeTag` (vtkIdType: the node's tag in the file).
+ * Cell data: `GmshElementType` (int, gmsh's element type number), `GmshElementTag` (vtkIdType)
+ * and `GmshEntityTag` (int: the entity the element is classified on).
+ *
+ * Only elements of one dimension are output: by default the highest one present (a volume mesh
+ * gives its volume elements, a surface mesh its surface elements), or ElementDimension if set.
+ * Only the nodes those elements use become points. Linear elements become VTK_TRIANGLE, QUAD,
+ * TETRA, HEXAHEDRON, WEDGE or PYRAMID; complete high-order ones become VTK Lagrange cells
+ * (triangle, quadrilateral, tetrahedron, hexahedron, wedge). The gmsh-to-VTK node permutation is
+ * derived, per gmsh element type, by matching gmsh's reference node coordinates with the VTK
+ * cell's parametric coordinates, and cached. Incomplete (serendipity) elements and high-order
+ * pyramids are rejected with an error.
+ *
+ * When CADFileName is set (STEP, IGES or BREP), the classification is validated against that
+ * model (hcs::ValidateNodeClassification: tags in range, vertex nodes on their vertex, parameters
+ * evaluating to the node position within CADRelativeTolerance * model size); a failed validation
+ * fails the request with the report. Curve/surface nodes without stored parameters get them by
+ * projection on the CAD model (with a warning); without a CAD model they stay (0,0) with a
+ * warning.
+ *
+ * Errors (missing or unreadable file, a file gmsh cannot read as a mesh, no elements, unsupported
+ * element types, CAD problems) are reported with vtkErrorMacro and fail the request; they never
+ * abort the process. Gmsh is a process-wide singleton: it is initialized once, reads are
+ * serialized, and each read starts from a cleared gmsh state.
+ */
+#pragma once
+
+#include "hcsFiltersModule.h" // for export macro
+#include "vtkUnstructuredGridAlgorithm.h"
+
+class HCSFILTERS_EXPORT vtkGmshCADMeshReader : public vtkUnstructuredGridAlgorithm
+{
+public:
+  static vtkGmshCADMeshReader* New();
+  vtkTypeMacro(vtkGmshCADMeshReader, vtkUnstructuredGridAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// The Gmsh mesh file (.msh, any version gmsh reads). Required.
+  vtkSetStringMacro(FileName);
+  vtkGetStringMacro(FileName);
+  ///@}
+
+  ///@{
+  /// Optional CAD model of the mesh (.step/.stp, .iges/.igs, .brep/.brp): when set, the node
+  /// classification is validated against it.
+  vtkSetStringMacro(CADFileName);
+  vtkGetStringMacro(CADFileName);
+  ///@}
+
+  ///@{
+  /// Dimension of the elements to output: -1 (default) the highest dimension present, else 1..3.
+  vtkSetClampMacro(ElementDimension, int, -1, 3);
+  vtkGetMacro(ElementDimension, int);
+  ///@}
+
+  ///@{
+  /// Relative tolerance (times the CAD model size) of the classification check. Default 1e-6.
+  vtkSetClampMacro(CADRelativeTolerance, double, 0.0, 1.0);
+  vtkGetMacro(CADRelativeTolerance, double);
+  ///@}
+
+  /// True when `path` can be opened and starts like a Gmsh mesh file ("$MeshFormat"); used by
+  /// ParaView's reader factory style checks and cheap to call.
+  static bool CanReadFile(const char* path);
+
+protected:
+  vtkGmshCADMeshReader();
+  ~vtkGmshCADMeshReader() override;
+
+  int RequestData(vtkInformation* request,
+    vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
+  char* FileName = nullptr;
+  char* CADFileName = nullptr;
+  int ElementDimension = -1;
+  double CADRelativeTolerance = 1e-6;
+
+private:
+  vtkGmshCADMeshReader(const vtkGmshCADMeshReader&) = delete;
+  void operator=(const vtkGmshCADMeshReader&) = delete;
+};
