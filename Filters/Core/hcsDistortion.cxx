@@ -135,6 +135,18 @@ ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
 }
 
 template<int N>
+double DistortionImpl(const ReferenceElement& ref, const double* X, double delta)
+{
+  double sum = 0.0;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    const double eta = PointwiseDistortion<N>(QuadratureJacobian<N>(ref, X, q), delta);
+    sum += ref.Weight(q) * eta * eta;
+  }
+  return std::sqrt(sum);
+}
+
+template<int N>
 double MeasureImpl(const ReferenceElement& ref, const double* X)
 {
   double measure = 0.0;
@@ -175,6 +187,11 @@ double ElementObjectiveNodeDerivatives(const ReferenceElement& ref,
 ElementQuality EvaluateElementQuality(const ReferenceElement& ref, const double* X)
 {
   return ref.Dimension() == 2 ? QualityImpl<2>(ref, X) : QualityImpl<3>(ref, X);
+}
+
+double ElementDistortion(const ReferenceElement& ref, const double* X, double delta)
+{
+  return ref.Dimension() == 2 ? DistortionImpl<2>(ref, X, delta) : DistortionImpl<3>(ref, X, delta);
 }
 
 double ElementMinimumDeterminant(const ReferenceElement& ref, const double* X)

@@ -102,6 +102,12 @@ struct ElementQuality
 /// Quality of one element with the unregularised measure (delta = 0).
 ElementQuality EvaluateElementQuality(const ReferenceElement& ref, const double* X);
 
+/// Element distortion with the regularised point-wise measure, sqrt(sum_q W_q eta*(S_q)^2)
+/// (Eq. 4 with Eq. 2). delta = 0 gives ElementQuality::Distortion for valid elements (+inf for
+/// inverted ones); delta > 0 gives a finite value for every element, useful to rank inverted
+/// elements. Units of delta: those of det S.
+double ElementDistortion(const ReferenceElement& ref, const double* X, double delta);
+
 /// Minimum of det S over the quadrature points and the corner frames, in units of det S
 /// (length^n: physical measure per unit ideal measure; for an ideal-shaped element of measure
 /// V it is V). Compare it with ElementMeasure() for a scale-free value; feed the mesh minimum

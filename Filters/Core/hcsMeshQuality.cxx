@@ -16,9 +16,16 @@ void GatherCellCoordinates(const MeshView& mesh, long long c, double* X)
   for (int i = 0; i < nodes; ++i)
   {
     const double* p = mesh.Points + 3 * mesh.Connectivity[begin + i];
-    if (dim == 2)
+    if (dim == 2 && !mesh.PerCellPlanarFrames)
     {
       mesh.Frame.Project(p, X + 2 * i);
+    }
+    else if (dim == 2)
+    {
+      // Project below, once the cell's own normal is known; keep 3D for now.
+      X[3 * i] = p[0];
+      X[3 * i + 1] = p[1];
+      X[3 * i + 2] = p[2];
     }
     else
     {
@@ -27,6 +34,38 @@ void GatherCellCoordinates(const MeshView& mesh, long long c, double* X)
       X[3 * i + 2] = p[2];
     }
   }
+  if (dim == 2 && mesh.PerCellPlanarFrames)
+  {
+    const double* vertices[4] = { X, X + 3, X + 6, X + 9 };
+    const Eigen::Vector3d area = PolygonVectorArea(vertices, nodes);
+    const PlanarFrame frame =
+      area.norm() > 0.0 ? PlanarFrame::FromNormal(area, Eigen::Map<const Eigen::Vector3d>(X))
+                        : PlanarFrame();
+    double projected[8];
+    for (int i = 0; i < nodes; ++i)
+    {
+      frame.Project(X + 3 * i, projected + 2 * i);
+    }
+    std::copy(projected, projected + 2 * nodes, X);
+  }
+}
+
+double MaximumPlaneDistance(const MeshView& mesh, const PlanarFrame& frame)
+{
+  double distance = 0.0;
+  for (long long c = 0; c < mesh.NumberOfCells; ++c)
+  {
+    if (ElementDimension(mesh.Types[c]) != 2)
+    {
+      continue;
+    }
+    for (long long k = mesh.Offsets[c]; k < mesh.Offsets[c + 1]; ++k)
+    {
+      const Eigen::Map<const Eigen::Vector3d> p(mesh.Points + 3 * mesh.Connectivity[k]);
+      distance = std::max(distance, std::abs((p - frame.Origin).dot(frame.Normal)));
+    }
+  }
+  return distance;
 }
 
 QualityStatistics ComputeQualityStatistics(const double* quality,
@@ -64,7 +103,7 @@ QualityStatistics ComputeQualityStatistics(const double* quality,
   return stats;
 }
 
-MeshQuality EvaluateMeshQuality(const MeshView& mesh)
+MeshQuality EvaluateMeshQuality(const MeshView& mesh, double delta)
 {
   MeshQuality result;
   const long long n = mesh.NumberOfCells;
@@ -82,8 +121,16 @@ MeshQuality EvaluateMeshQuality(const MeshView& mesh)
     const ElementType type = mesh.Types[c];
     GatherCellCoordinates(mesh, c, X);
     const ElementQuality quality = EvaluateElementQuality(ReferenceElement::Get(type), X);
-    result.Distortion[c] = quality.Distortion;
-    result.Quality[c] = quality.Quality;
+    if (delta > 0.0)
+    {
+      result.Distortion[c] = ElementDistortion(ReferenceElement::Get(type), X, delta);
+      result.Quality[c] = quality.Inverted ? 0.0 : 1.0 / result.Distortion[c];
+    }
+    else
+    {
+      result.Distortion[c] = quality.Distortion;
+      result.Quality[c] = quality.Quality;
+    }
     result.Inverted[c] = quality.Inverted ? 1 : 0;
     result.MinimumScaledJacobian[c] = quality.MinimumScaledJacobian;
     result.MinimumDeterminant[c] = quality.MinimumDeterminant;

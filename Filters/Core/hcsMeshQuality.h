@@ -26,6 +26,10 @@ struct MeshView
   const double* Points = nullptr;
   long long NumberOfPoints = 0;
   PlanarFrame Frame;
+  /// When true, every 2D cell is evaluated in its own frame (normal = its Newell vector area)
+  /// instead of Frame. Only for non-planar surface meshes: such a frame always makes the cell
+  /// look valid, so inverted 2D cells are NOT detected then.
+  bool PerCellPlanarFrames = false;
 };
 
 /// Statistics of the element quality over a set of cells (a row of the paper's Table 1).
@@ -55,8 +59,10 @@ struct MeshQuality
   QualityStatistics Overall;
 };
 
-/// Evaluates every cell (delta = 0 measure, EvaluateElementQuality()).
-MeshQuality EvaluateMeshQuality(const MeshView& mesh);
+/// Evaluates every cell: EvaluateElementQuality() (delta = 0). With delta > 0 (units of det S)
+/// Distortion is the regularised ElementDistortion() instead, finite for inverted cells, and
+/// Quality = 1 / Distortion for valid cells; inverted cells keep Quality = 0 either way.
+MeshQuality EvaluateMeshQuality(const MeshView& mesh, double delta = 0.0);
 
 /// Statistics of a list of per-cell qualities / scaled Jacobians / inverted flags.
 QualityStatistics ComputeQualityStatistics(const double* quality,
@@ -69,8 +75,13 @@ QualityStatistics ComputeQualityStatistics(const double* quality,
 /// default XY frame) when there is no 2D cell or the summed area vanishes.
 bool ComputeMeshPlanarFrame(const MeshView& mesh, PlanarFrame& frame);
 
+/// Largest distance from the plane of `frame` of the nodes of the 2D cells of `mesh` (0 if none):
+/// callers compare it with the mesh size to decide whether one frame is meaningful.
+double MaximumPlaneDistance(const MeshView& mesh, const PlanarFrame& frame);
+
 /// Gathers the coordinates of cell c into X (ElementDimension doubles per node, projected into
-/// mesh.Frame for 2D cells). X must hold ElementNodeCount(type) * ElementDimension(type) doubles.
+/// mesh.Frame, or the cell's own frame, for 2D cells). X must hold 3 * ElementNodeCount(type)
+/// doubles (2D cells use the first 2 * ElementNodeCount).
 void GatherCellCoordinates(const MeshView& mesh, long long c, double* X);
 
 } // namespace hcs

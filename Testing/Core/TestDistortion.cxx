@@ -222,3 +222,21 @@ TEST(Distortion, PointwiseDistortionBasicValues)
   EXPECT_TRUE(std::isinf(PointwiseDistortion<3>(-S3, 0.0)));
   EXPECT_TRUE(std::isinf(PointwiseDistortion<2>(Eigen::Matrix2d::Zero(), 0.0)));
 }
+
+TEST(Distortion, RegularisedElementDistortion)
+{
+  std::mt19937 rng(8);
+  for (ElementType type : AllElementTypes)
+  {
+    const ReferenceElement& ref = ReferenceElement::Get(type);
+    const std::vector<double> valid = RandomElement(ref, false, rng);
+    EXPECT_DOUBLE_EQ(ElementDistortion(ref, valid.data(), 0.0),
+      EvaluateElementQuality(ref, valid.data()).Distortion);
+    // h(sigma) > sigma, so the regularised distortion is smaller on valid elements.
+    EXPECT_LT(ElementDistortion(ref, valid.data(), 1e-2 * ElementMeasure(ref, valid.data())),
+      ElementDistortion(ref, valid.data(), 0.0));
+    const std::vector<double> inverted = RandomElement(ref, true, rng);
+    EXPECT_TRUE(std::isinf(ElementDistortion(ref, inverted.data(), 0.0)));
+    EXPECT_TRUE(std::isfinite(ElementDistortion(ref, inverted.data(), 1e-3)));
+  }
+}
