@@ -21,8 +21,8 @@
 #include <IGESControl_Writer.hxx>
 #include <Precision.hxx>
 #include <STEPControl_Reader.hxx>
-#include <ShapeAnalysis.hxx>
 #include <STEPControl_Writer.hxx>
+#include <ShapeAnalysis.hxx>
 #include <ShapeAnalysis_Curve.hxx>
 #include <ShapeAnalysis_Surface.hxx>
 #include <Standard_Failure.hxx>
@@ -147,6 +147,46 @@ double Wrap(double t, double min, double max)
   return w;
 }
 
+// One wire whose pcurves all run along the sides of the UV box [umin,umax]x[vmin,vmax]: the face
+// is the whole box. Checked on samples of every pcurve (a pcurve cutting a corner of the box
+// would leave the sides between samples).
+bool FaceIsWholeUVBox(const TopoDS_Face& face, double umin, double umax, double vmin, double vmax)
+{
+  int wires = 0;
+  for (TopExp_Explorer w(face, TopAbs_WIRE); w.More(); w.Next())
+  {
+    ++wires;
+  }
+  if (wires != 1)
+  {
+    return false;
+  }
+  const double tolU = 1e-7 * std::max(1.0, umax - umin);
+  const double tolV = 1e-7 * std::max(1.0, vmax - vmin);
+  for (TopExp_Explorer e(face, TopAbs_EDGE); e.More(); e.Next())
+  {
+    double first = 0.0, last = 0.0;
+    Handle(Geom2d_Curve) pcurve =
+      BRep_Tool::CurveOnSurface(TopoDS::Edge(e.Current()), face, first, last);
+    if (pcurve.IsNull())
+    {
+      return false;
+    }
+    const int samples = 32;
+    for (int k = 0; k <= samples; ++k)
+    {
+      const gp_Pnt2d q = pcurve->Value(first + (last - first) * k / samples);
+      const bool onSide = std::abs(q.X() - umin) <= tolU || std::abs(q.X() - umax) <= tolU ||
+                          std::abs(q.Y() - vmin) <= tolV || std::abs(q.Y() - vmax) <= tolV;
+      if (!onSide)
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 } // namespace
 
 struct EdgeData
@@ -170,6 +210,10 @@ struct FaceData
   // trimming loops in UV), then every query is a point-in-polygon test. BRepClass_FaceClassifier
   // re-intersects the exact pcurves on every call, which is what SurfaceContainsExact uses.
   std::unique_ptr<BRepTopAdaptor_FClass2d> Classifier;
+  // True when the face is its whole UV box (one wire running along the box sides: a full
+  // cylinder, sphere, torus, an untrimmed B-spline patch). Containment is then a box test, ~20x
+  // cheaper than the polygon test on B-spline faces with finely sampled pcurves.
+  bool NaturalBounds = false;
   // ShapeAnalysis_Surface keeps a grid of sample points for the starting guess of its projection;
   // it is stateful (non-const methods), hence mutable and one per face.
   mutable Handle(ShapeAnalysis_Surface) Analysis;
@@ -406,6 +450,7 @@ bool OCCTModel::Internals::BuildCaches(std::string& error)
       // 2D tolerance for the classifier: parametric confusion, so points on the trimming loops
       // count as ON (inside) while points a visible distance outside are OUT.
       f.Classifier.reset(new BRepTopAdaptor_FClass2d(f.Face, Precision::PConfusion()));
+      f.NaturalBounds = FaceIsWholeUVBox(f.Face, umin, umax, vmin, vmax);
       f.Analysis = new ShapeAnalysis_Surface(BRep_Tool::Surface(f.Face));
     }
   }
@@ -537,8 +582,20 @@ bool OCCTModel::SurfaceContains(int tag, double u, double v) const
   {
     v = Wrap(v, f->V.Min, f->V.Max);
   }
+  if (f->NaturalBounds)
+  {
+    const double slack = Precision::PConfusion();
+    return u >= f->U.Min - slack && u <= f->U.Max + slack && v >= f->V.Min - slack &&
+           v <= f->V.Max + slack;
+  }
   const TopAbs_State state = f->Classifier->Perform(gp_Pnt2d(u, v), true);
   return state == TopAbs_IN || state == TopAbs_ON;
+}
+
+bool OCCTModel::HasNaturalBounds(int tag) const
+{
+  const FaceData* f = this->Impl->Face(tag);
+  return f && f->NaturalBounds;
 }
 
 bool OCCTModel::SurfaceContainsExact(int tag, double u, double v) const

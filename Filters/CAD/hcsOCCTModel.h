@@ -75,6 +75,10 @@ public:
   /// OCCT tolerance of the entity (BRep_Tool::Tolerance), 0 for a bad dim/tag or a solid.
   double EntityTolerance(int dim, int tag) const;
 
+  /// True when the face covers its whole UV box (a single loop along the box sides); then
+  /// SurfaceContains is a box test.
+  bool HasNaturalBounds(int tag) const;
+
   /// Containment by the slower exact BRepClass_FaceClassifier (the fast cached classifier answers
   /// SurfaceContains); kept for tests and the classifier benchmark.
   bool SurfaceContainsExact(int tag, double u, double v) const;

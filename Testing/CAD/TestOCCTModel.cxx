@@ -476,14 +476,83 @@ TEST(OCCTModel, SurfaceContainsRespectsTheHole)
   }
 }
 
+TEST(OCCTModel, FastContainmentAgreesWithTheExactClassifier)
+{
+  // On every face of every model: SurfaceContains (box test on faces that are their whole UV box,
+  // cached FClass2d otherwise) against BRepClass_FaceClassifier, on random (u,v) in the UV box
+  // widened by 10%. Points within 1e-6 of the box sides are skipped for natural faces.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-0.1, 1.1);
+  int natural = 0, faces = 0;
+  long long compared = 0, mismatched = 0;
+  for (const Loaded& m : AllModels())
+  {
+    const OCCTModel& model = *m.Model;
+    for (int f = 1; f <= model.NumberOfEntities(2); ++f)
+    {
+      ++faces;
+      natural += model.HasNaturalBounds(f);
+      const hcs::ParameterRange ru = model.SurfaceURange(f), rv = model.SurfaceVRange(f);
+      int local = 0;
+      for (int i = 0; i < 200; ++i)
+      {
+        const double su = unit(rng), sv = unit(rng);
+        if (std::min({ std::abs(su), std::abs(su - 1), std::abs(sv), std::abs(sv - 1) }) < 1e-6)
+        {
+          continue;
+        }
+        const double u = ru.Min + su * (ru.Max - ru.Min), v = rv.Min + sv * (rv.Max - rv.Min);
+        const bool fast = model.SurfaceContains(f, u, v);
+        const bool exact = model.SurfaceContainsExact(f, u, v);
+        local += fast != exact;
+        ++compared;
+      }
+      mismatched += local;
+      // Random points essentially never fall within a classifier tolerance of a trimming curve.
+      EXPECT_LE(local, 2) << m.Label << " face " << f
+                          << (model.HasNaturalBounds(f) ? " (natural)" : " (trimmed)");
+    }
+  }
+  std::printf("containment: %lld queries on %d faces (%d natural UV boxes), %lld disagreements\n",
+    compared,
+    faces,
+    natural,
+    mismatched);
+  EXPECT_GT(natural, 0);
+  EXPECT_LT(natural, faces);
+  // The plate with a hole must not be taken for a UV box.
+  std::string error;
+  auto plate = OCCTModel::Load(ModelFile("plate_hole", "step"), error);
+  ASSERT_TRUE(plate);
+  EXPECT_FALSE(plate->HasNaturalBounds(1));
+  auto sphere = OCCTModel::Load(ModelFile("sphere", "step"), error);
+  ASSERT_TRUE(sphere);
+  EXPECT_TRUE(sphere->HasNaturalBounds(1));
+}
+
 TEST(OCCTModel, ClassifierTiming)
 {
-  // The fast classifier (BRepTopAdaptor_FClass2d, built once) against BRepClass_FaceClassifier
-  // (built per query): same answers away from the boundary, and the time per query.
+  // The fast classifier (box test or BRepTopAdaptor_FClass2d, built once) against
+  // BRepClass_FaceClassifier (built per query): same answers away from the boundary, and the time
+  // per query.
+  std::vector<std::string> files;
   for (const char* name : { "plate_hole", "bspline", "torus" })
   {
+    files.push_back(ModelFile(name, "step"));
+  }
+  for (const char* data : { "propeller.step", "gear_half.step", "fig1_face.step" })
+  {
+    const std::string path = std::string(HCS_DATA_DIR) + "/" + data;
+    if (std::ifstream(path).good())
+    {
+      files.push_back(path);
+    }
+  }
+  for (const std::string& file : files)
+  {
+    const std::string name = file.substr(file.find_last_of('/') + 1);
     std::string error;
-    auto model = OCCTModel::Load(ModelFile(name, "step"), error);
+    auto model = OCCTModel::Load(file, error);
     ASSERT_TRUE(model) << error;
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -511,9 +580,16 @@ TEST(OCCTModel, ClassifierTiming)
     const double fast = std::chrono::duration<double, std::micro>(t1 - t0).count() / queries.size();
     const double exact =
       std::chrono::duration<double, std::micro>(t2 - t1).count() / queries.size();
-    std::printf("classifier %-10s FClass2d %.3f us/query, BRepClass_FaceClassifier %.3f us/query "
-                "(inside: %d vs %d of %zu)\n",
-      name,
+    int natural = 0;
+    for (int f = 1; f <= model->NumberOfEntities(2); ++f)
+    {
+      natural += model->HasNaturalBounds(f);
+    }
+    std::printf("classifier %-26s (%d/%d faces natural) fast %.3f us/query, "
+                "BRepClass_FaceClassifier %.3f us/query (inside: %d vs %d of %zu)\n",
+      name.c_str(),
+      natural,
+      model->NumberOfEntities(2),
       fast,
       exact,
       fastIn,
