@@ -137,6 +137,11 @@ ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
 template<int N>
 double DistortionImpl(const ReferenceElement& ref, const double* X, double delta)
 {
+  // Unregularised: an element inverted at a corner only is inverted too (as in QualityImpl).
+  if (!(delta > 0.0) && !(MinimumDeterminantImpl<N>(ref, X) > 0.0))
+  {
+    return Infinity;
+  }
   double sum = 0.0;
   for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
   {
