@@ -171,10 +171,27 @@ struct SurfaceMap
   int Tag;
   ParameterRange URange;
   ParameterRange VRange;
+  /// False for a node that starts outside its trimmed face (see SolveSurfaceNode): it then
+  /// moves on the untrimmed surface, within the face's UV box widened by the box's size.
+  bool Trimmed = true;
   bool Normalize(Vector& q) const
   {
-    return NormalizeParameter(URange, q(0)) && NormalizeParameter(VRange, q(1)) &&
-           Geometry->SurfaceContains(Tag, q(0), q(1));
+    if (Trimmed)
+    {
+      return NormalizeParameter(URange, q(0)) && NormalizeParameter(VRange, q(1)) &&
+             Geometry->SurfaceContains(Tag, q(0), q(1));
+    }
+    return NormalizeParameter(Widened(URange), q(0)) && NormalizeParameter(Widened(VRange), q(1));
+  }
+  static ParameterRange Widened(ParameterRange range)
+  {
+    if (!range.Periodic)
+    {
+      const double length = range.Max - range.Min;
+      range.Min -= length;
+      range.Max += length;
+    }
+    return range;
   }
   void LimitStep(Vector& p) const
   {
@@ -481,7 +498,17 @@ NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
   double localSize,
   const NewtonOptions& options)
 {
-  const SurfaceMap map{ &geometry, tag, uRange, vRange };
+  SurfaceMap map{ &geometry, tag, uRange, vRange };
+  // A node outside its trimmed face (the overhang of a tangled mesh, as in the paper's Fig. 1)
+  // must still be able to move back: confining its steps to the face would freeze it where it
+  // is, and with it the tangle. It moves on the untrimmed surface until it is inside again;
+  // from then on its steps stay inside the face.
+  {
+    double qu = u;
+    double qv = v;
+    map.Trimmed = NormalizeParameter(uRange, qu) && NormalizeParameter(vRange, qv) &&
+                  geometry.SurfaceContains(tag, qu, qv);
+  }
   NodeSolveResult result =
     Solve(objective, node, map, position, Eigen::Vector2d(u, v), localSize, options);
   if (!result.Moved)
