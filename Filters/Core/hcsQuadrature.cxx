@@ -89,6 +89,50 @@ QuadratureRule TensorRule(int dimension, int n)
 
 } // namespace
 
+namespace
+{
+// Half the weight on the Gauss points, half on the corners of the unit square / cube. Both rules
+// integrate multilinear functions exactly, so the blend does too (ideal measure exact), and the
+// corners make the objective see what the inversion test sees: a quadrilateral or hexahedron
+// folded at one corner has positive determinants at all Gauss points, so a Gauss-only objective
+// is blind to it and the smoother would stop there.
+QuadratureRule WithCorners(QuadratureRule gauss, int dimension)
+{
+  for (double& w : gauss.Weights)
+  {
+    w *= 0.5;
+  }
+  const int corners = 1 << dimension;
+  for (int c = 0; c < corners; ++c)
+  {
+    for (int d = 0; d < dimension; ++d)
+    {
+      gauss.Points.push_back((c >> d) & 1 ? 1.0 : 0.0);
+    }
+    gauss.Weights.push_back(0.5 / corners);
+  }
+  return gauss;
+}
+
+// The same blend for the wedge: its 6 corners carry half of the measure 1/2.
+QuadratureRule WithWedgeCorners(QuadratureRule interior)
+{
+  for (double& w : interior.Weights)
+  {
+    w *= 0.5;
+  }
+  const double corners[6][3] = {
+    { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 0, 1 }, { 0, 1, 1 }
+  };
+  for (const auto& c : corners)
+  {
+    interior.Points.insert(interior.Points.end(), { c[0], c[1], c[2] });
+    interior.Weights.push_back(0.25 / 6.0);
+  }
+  return interior;
+}
+} // namespace
+
 QuadratureRule DefaultQuadrature(ElementType type)
 {
   QuadratureRule rule;
@@ -105,8 +149,9 @@ QuadratureRule DefaultQuadrature(ElementType type)
       rule.Weights = { 1.0 / 6.0 };
       return rule;
     case ElementType::Quadrilateral:
-      return TensorRule(2, 2);
+      return WithCorners(TensorRule(2, 2), 2);
     case ElementType::Hexahedron:
+      return WithCorners(TensorRule(3, 2), 3);
     case ElementType::Pyramid:
       return TensorRule(3, 2);
     case ElementType::Wedge:
@@ -124,7 +169,7 @@ QuadratureRule DefaultQuadrature(ElementType type)
           rule.Weights.push_back(line.Weights[k] / 6.0);
         }
       }
-      return rule;
+      return WithWedgeCorners(rule);
     }
   }
   return rule;

@@ -215,18 +215,51 @@ TEST(Quadrature, RulesIntegratePolynomialsOfTheirDegree)
       EXPECT_NEAR(sum, 1.0 / (k + 1), 1e-14) << n << " " << k;
     }
   }
-  // Wedge: triangle rule exact for degree 2 (int r^2 over the unit triangle = 1/12), times
-  // t^3 (1/4).
+  // The default quad, hex and wedge rules blend the Gauss points with the corners (so that the
+  // objective sees corner inversions): exact for every function of degree <= 1 in each variable
+  // separately, which includes the ideal measure.
+  for (ElementType type : { ElementType::Quadrilateral, ElementType::Hexahedron })
+  {
+    const QuadratureRule rule = DefaultQuadrature(type);
+    const int dim = rule.Dimension;
+    for (int mask = 0; mask < (1 << dim); ++mask)
+    {
+      double sum = 0.0, exact = 1.0;
+      for (int q = 0; q < rule.NumberOfPoints(); ++q)
+      {
+        double f = rule.Weights[q];
+        for (int d = 0; d < dim; ++d)
+        {
+          f *= (mask >> d) & 1 ? rule.Points[dim * q + d] : 1.0;
+        }
+        sum += f;
+      }
+      for (int d = 0; d < dim; ++d)
+      {
+        exact *= (mask >> d) & 1 ? 0.5 : 1.0;
+      }
+      EXPECT_NEAR(sum, exact, 1e-15) << ElementTypeName(type) << " monomial " << mask;
+    }
+  }
+  // Wedge: over the unit triangle x [0, 1], int 1 = 1/2, int r = 1/6, int r t = 1/12,
+  // int (r + s) t = 1/6, and every corner is a point of the rule.
   const QuadratureRule wedge = DefaultQuadrature(ElementType::Wedge);
-  double sum = 0.0, volume = 0.0, rs = 0.0;
+  double volume = 0.0, r = 0.0, rt = 0.0, rst = 0.0;
+  int corners = 0;
   for (int q = 0; q < wedge.NumberOfPoints(); ++q)
   {
     const double* p = &wedge.Points[3 * q];
-    sum += wedge.Weights[q] * p[0] * p[0] * p[2] * p[2] * p[2];
-    rs += wedge.Weights[q] * p[0] * p[1];
     volume += wedge.Weights[q];
+    r += wedge.Weights[q] * p[0];
+    rt += wedge.Weights[q] * p[0] * p[2];
+    rst += wedge.Weights[q] * (p[0] + p[1]) * p[2];
+    const bool corner = (p[0] == 0 || p[0] == 1) && (p[1] == 0 || p[1] == 1) && p[0] + p[1] <= 1 &&
+                        (p[2] == 0 || p[2] == 1);
+    corners += corner ? 1 : 0;
   }
   EXPECT_NEAR(volume, 0.5, 1e-15);
-  EXPECT_NEAR(sum, 1.0 / 12.0 / 4.0, 1e-15);
-  EXPECT_NEAR(rs, 1.0 / 24.0, 1e-15);
+  EXPECT_NEAR(r, 1.0 / 6.0, 1e-15);
+  EXPECT_NEAR(rt, 1.0 / 12.0, 1e-15);
+  EXPECT_NEAR(rst, 1.0 / 6.0, 1e-15);
+  EXPECT_EQ(corners, 6);
 }
