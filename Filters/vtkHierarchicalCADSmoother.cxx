@@ -1,16 +1,68 @@
 #include "vtkHierarchicalCADSmoother.h"
 
+#include "hcsGridConversion.h"
+#include "hcsHierarchicalSmoother.h"
+#include "hcsMeshQuality.h"
+#include "hcsNodeClassification.h"
+#include "hcsOCCTModel.h"
+#include "hcsSmoothingMesh.h"
+#include "vtkMeshDistortionQuality.h"
+
+#include "vtkCellData.h"
 #include "vtkDataSet.h"
+#include "vtkDataSetAttributes.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
+#include "vtkIntArray.h"
+#include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkPoints.h"
+#include "vtkStringArray.h"
 #include "vtkTable.h"
+#include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 
+#include <cmath>
 #include <fstream>
+#include <limits>
+#include <sstream>
 
 vtkStandardNewMacro(vtkHierarchicalCADSmoother);
 
+namespace
+{
+/// Copies a one-component classification array into ints, rejecting values that are not
+/// integers (a float array holding 2.5 is a corrupt classification, not something to round).
+bool ToIntegers(vtkDataArray* array, std::vector<int>& out, std::string& error)
+{
+  const vtkIdType n = array->GetNumberOfTuples();
+  out.resize(static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double value = array->GetComponent(i, 0);
+    if (!(std::floor(value) == value) || std::abs(value) > std::numeric_limits<int>::max())
+    {
+      std::ostringstream message;
+      message << "point " << i << " has " << array->GetName() << " = " << value
+              << ", which is not an integer";
+      error = message.str();
+      return false;
+    }
+    out[static_cast<std::size_t>(i)] = static_cast<int>(value);
+  }
+  return true;
+}
+
+const char* ArrayName(vtkDataArray* array, const char* fallback)
+{
+  return array && array->GetName() ? array->GetName() : fallback;
+}
+} // namespace
+
+//------------------------------------------------------------------------------------------------
 vtkHierarchicalCADSmoother::vtkHierarchicalCADSmoother()
 {
   this->SetNumberOfOutputPorts(2);
@@ -26,6 +78,7 @@ vtkHierarchicalCADSmoother::~vtkHierarchicalCADSmoother()
   this->SetCADFileName(nullptr);
 }
 
+//------------------------------------------------------------------------------------------------
 int vtkHierarchicalCADSmoother::FillInputPortInformation(int, vtkInformation* info)
 {
   // Accept any data set so that a wrong type gets this filter's own explanation in RequestData
@@ -40,6 +93,7 @@ int vtkHierarchicalCADSmoother::FillOutputPortInformation(int port, vtkInformati
   return 1;
 }
 
+//------------------------------------------------------------------------------------------------
 int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
@@ -47,6 +101,7 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   vtkDataObject* inputObject = vtkDataObject::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(inputObject);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
+  vtkTable* history = vtkTable::GetData(outputVector, 1);
   if (!input)
   {
     vtkErrorMacro("The input must be a vtkUnstructuredGrid, got "
@@ -64,10 +119,270 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
     vtkErrorMacro("Cannot open the CAD file '" << this->CADFileName << "'.");
     return 0;
   }
-  output->ShallowCopy(input);
+  this->UpdateProgress(0.0);
+
+  // ---- classification arrays ------------------------------------------------------------------
+  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
+  vtkDataArray* dimensionArray = this->GetInputArrayToProcess(0, inputVector);
+  vtkDataArray* tagArray = this->GetInputArrayToProcess(1, inputVector);
+  vtkDataArray* parameterArray = this->GetInputArrayToProcess(2, inputVector);
+  if (!dimensionArray || !tagArray)
+  {
+    vtkErrorMacro("The input has no point array "
+                  << (dimensionArray ? "for the CAD entity tag" : "for the CAD entity dimension")
+                  << " (input arrays 0 and 1, by default CADEntityDimension and CADEntityTag). "
+                     "Every node must be classified on the CAD model: read a Gmsh mesh with "
+                     "the Gmsh CAD Mesh Reader, or add the arrays.");
+    return 0;
+  }
+  if (dimensionArray->GetNumberOfComponents() != 1 || tagArray->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("The point arrays " << dimensionArray->GetName() << " and " << tagArray->GetName()
+                                      << " must have one component.");
+    return 0;
+  }
+  if (parameterArray && parameterArray->GetNumberOfComponents() != 2)
+  {
+    vtkErrorMacro("The point array " << parameterArray->GetName() << " has "
+                                     << parameterArray->GetNumberOfComponents()
+                                     << " components; CAD parametric coordinates have 2: (t, 0) "
+                                        "on a curve, (u, v) on a surface.");
+    return 0;
+  }
+
+  hcs::SmoothingMesh mesh;
+  std::string error;
+  if (!ToIntegers(dimensionArray, mesh.NodeDimension, error) ||
+      !ToIntegers(tagArray, mesh.NodeTag, error))
+  {
+    vtkErrorMacro("Invalid CAD classification: " << error << ".");
+    return 0;
+  }
+  const bool parametersMissing = parameterArray == nullptr;
+  mesh.NodeParameters.assign(static_cast<std::size_t>(2 * numberOfPoints), 0.0);
+  for (vtkIdType p = 0; parameterArray && p < numberOfPoints; ++p)
+  {
+    mesh.NodeParameters[static_cast<std::size_t>(2 * p)] = parameterArray->GetComponent(p, 0);
+    mesh.NodeParameters[static_cast<std::size_t>(2 * p + 1)] = parameterArray->GetComponent(p, 1);
+  }
+
+  // ---- cells ------------------------------------------------------------------------------------
+  const int dimension = hcs::HighestCellDimension(input);
+  if (numberOfPoints == 0 || dimension < 2)
+  {
+    vtkErrorMacro("The input has no 2D or 3D cells to smooth ("
+                  << input->GetNumberOfCells() << " cells, " << numberOfPoints << " points).");
+    return 0;
+  }
+  // Cells of lower dimension (boundary faces exported with a volume mesh, lines, vertices) are
+  // carried along to the output; they follow their nodes but take no part in the objective.
+  hcs::GridCells cells = hcs::ExtractCells(input, dimension);
+  if (!cells.Unsupported.empty())
+  {
+    vtkErrorMacro("The input has cells the smoother does not support: "
+                  << hcs::DescribeUnsupportedCells(cells)
+                  << ". Supported: linear triangles and quadrilaterals (2D), tetrahedra, "
+                     "hexahedra, wedges and pyramids (3D).");
+    return 0;
+  }
+  mesh.Dimension = dimension;
+  mesh.Points = hcs::PointsAsDoubles(input->GetPoints());
+  mesh.CellTypes = std::move(cells.Types);
+  mesh.CellOffsets = std::move(cells.Offsets);
+  mesh.CellConnectivity = std::move(cells.Connectivity);
+
+  if (dimension == 2)
+  {
+    // A 2D mesh is smoothed in its plane (the paper's Fig. 1 setting); a surface mesh on a
+    // curved face would need the distortion measured on the surface, which the core lacks.
+    hcs::MeshView view;
+    view.Types = mesh.CellTypes.data();
+    view.Offsets = mesh.CellOffsets.data();
+    view.Connectivity = mesh.CellConnectivity.data();
+    view.NumberOfCells = mesh.NumberOfCells();
+    view.Points = mesh.Points.data();
+    view.NumberOfPoints = mesh.NumberOfNodes();
+    hcs::PlanarFrame frame;
+    const bool hasFrame = hcs::ComputeMeshPlanarFrame(view, frame);
+    const double distance = hasFrame ? hcs::MaximumPlaneDistance(view, frame) : 0.0;
+    if (!hasFrame || distance > 1e-6 * input->GetLength())
+    {
+      vtkErrorMacro("The input's 2D cells do not lie in one plane (largest distance from their "
+                    "mean plane "
+                    << distance << "): only planar 2D meshes and volume meshes can be smoothed.");
+      return 0;
+    }
+  }
+
+  // Nodes that must not move: ghost copies owned by another piece of a distributed mesh (their
+  // owner moves them), and points no smoothed cell uses (nothing would constrain them).
+  mesh.Frozen.assign(static_cast<std::size_t>(numberOfPoints), 1);
+  for (const long long node : mesh.CellConnectivity)
+  {
+    mesh.Frozen[static_cast<std::size_t>(node)] = 0;
+  }
+  if (vtkUnsignedCharArray* ghosts = input->GetPointGhostArray())
+  {
+    for (vtkIdType p = 0; p < numberOfPoints; ++p)
+    {
+      if (ghosts->GetValue(p) & vtkDataSetAttributes::DUPLICATEPOINT)
+      {
+        mesh.Frozen[static_cast<std::size_t>(p)] = 1;
+      }
+    }
+  }
+
+  // ---- CAD model and validation of the classification ---------------------------------------
+  std::unique_ptr<hcs::OCCTModel> model = hcs::OCCTModel::Load(this->CADFileName, error);
+  if (!model)
+  {
+    vtkErrorMacro("Cannot use the CAD file '" << this->CADFileName << "': " << error);
+    return 0;
+  }
+  if (this->GetAbortExecute())
+  {
+    return 0;
+  }
+  const hcs::NodeClassificationReport report = hcs::ValidateNodeClassification(*model,
+    mesh.Points.data(),
+    numberOfPoints,
+    mesh.NodeDimension.data(),
+    mesh.NodeTag.data(),
+    mesh.NodeParameters.data(),
+    parametersMissing,
+    this->ReprojectInvalidParameters ? hcs::InvalidParameterPolicy::Reproject
+                                     : hcs::InvalidParameterPolicy::Fail);
+  if (!report.Valid)
+  {
+    vtkErrorMacro("The mesh does not match the CAD model '"
+                  << this->CADFileName << "': " << report.Summary()
+                  << (this->ReprojectInvalidParameters
+                         ? ""
+                         : " Turn ReprojectInvalidParameters on to recompute bad parameters by "
+                           "projection."));
+    return 0;
+  }
+  if (parametersMissing)
+  {
+    vtkWarningMacro("The input has no CAD parametric coordinates (input array 2): they were "
+                    "computed by projecting the curve and surface nodes on the CAD model.");
+  }
+  else if (report.Reprojected > 0)
+  {
+    vtkWarningMacro(<< report.Reprojected
+                    << " nodes had parameters that did not match their position; they were "
+                       "recomputed by projection on the CAD model.");
+  }
+  this->UpdateProgress(0.05);
+
+  // ---- Algorithm 1 --------------------------------------------------------------------------
+  hcs::SmootherOptions options;
+  options.Tolerance = this->Tolerance;
+  options.MaximumSweeps = this->MaximumSweeps;
+  options.Delta = this->AutomaticDelta ? -1.0 : this->Delta;
+  options.SmoothCurves = this->SmoothCurves;
+  options.SmoothSurfaces = this->SmoothSurfaces;
+  options.SmoothVolume = this->SmoothVolume;
+  const hcs::HierarchicalSmoother smoother(model.get(), options);
+  const hcs::SmootherResult result = smoother.Run(mesh,
+    [this](double fraction)
+    {
+      this->UpdateProgress(0.05 + 0.9 * fraction);
+      return !this->GetAbortExecute();
+    });
+  if (result.History.empty() && !result.Aborted)
+  {
+    vtkErrorMacro("The smoother cannot run on this mesh: " << result.Message << ".");
+    return 0;
+  }
+  if (result.Aborted)
+  {
+    vtkWarningMacro(
+      "Smoothing " << result.Message << ": the output holds the nodes as far as they got.");
+  }
+  else if (!result.Converged && this->MaximumSweeps > 0)
+  {
+    vtkWarningMacro("Smoothing " << result.Message << ".");
+  }
+
+  // ---- output: the input's structure and arrays, the new points and parameters --------------
+  vtkNew<vtkUnstructuredGrid> smoothed;
+  smoothed->ShallowCopy(input);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(numberOfPoints);
+  auto* xyz = vtkDoubleArray::SafeDownCast(points->GetData());
+  std::copy(mesh.Points.begin(), mesh.Points.end(), xyz->GetPointer(0));
+  smoothed->SetPoints(points);
+
+  vtkNew<vtkDoubleArray> parameters;
+  parameters->SetName(ArrayName(parameterArray, "CADParametricCoordinates"));
+  parameters->SetNumberOfComponents(2);
+  parameters->SetNumberOfTuples(numberOfPoints);
+  std::copy(mesh.NodeParameters.begin(), mesh.NodeParameters.end(), parameters->GetPointer(0));
+  // Same name: replaces the (shallow-copied) input array in the output only.
+  smoothed->GetPointData()->AddArray(parameters);
+
+  vtkNew<vtkMeshDistortionQuality> quality;
+  quality->SetInputData(smoothed);
+  quality->Update();
+  output->ShallowCopy(quality->GetOutput());
+
+  vtkNew<vtkIntArray> converged;
+  converged->SetName("SmootherConverged");
+  converged->InsertNextValue(result.Converged ? 1 : 0);
+  output->GetFieldData()->AddArray(converged);
+  vtkNew<vtkIntArray> sweeps;
+  sweeps->SetName("SmootherSweeps");
+  sweeps->InsertNextValue(result.History.empty() ? 0 : result.History.back().Sweep);
+  output->GetFieldData()->AddArray(sweeps);
+  vtkNew<vtkStringArray> message;
+  message->SetName("SmootherMessage");
+  message->InsertNextValue(result.Converged ? "converged" : result.Message);
+  output->GetFieldData()->AddArray(message);
+
+  // ---- port 1: the convergence history, one row per sweep (row 0 = the input) --------------
+  const char* columns[] = { "Sweep",
+    "Objective",
+    "Delta",
+    "MaximumDisplacement",
+    "MinimumQuality",
+    "MeanQuality",
+    "InvertedCount",
+    "NodeVisits",
+    "MovedNodes",
+    "Seconds" };
+  for (const char* name : columns)
+  {
+    vtkNew<vtkDoubleArray> column;
+    column->SetName(name);
+    column->SetNumberOfTuples(static_cast<vtkIdType>(result.History.size()));
+    history->AddColumn(column);
+  }
+  for (std::size_t r = 0; r < result.History.size(); ++r)
+  {
+    const hcs::SweepRecord& s = result.History[r];
+    const double values[] = { static_cast<double>(s.Sweep),
+      s.Objective,
+      s.Delta,
+      s.MaximumDisplacement,
+      s.MinimumQuality,
+      s.MeanQuality,
+      static_cast<double>(s.InvertedCount),
+      static_cast<double>(s.NodeVisits),
+      static_cast<double>(s.MovedNodes),
+      s.Seconds };
+    for (int k = 0; k < 10; ++k)
+    {
+      vtkDoubleArray::SafeDownCast(history->GetColumn(k))
+        ->SetValue(static_cast<vtkIdType>(r), values[k]);
+    }
+  }
+  this->UpdateProgress(1.0);
   return 1;
 }
 
+//------------------------------------------------------------------------------------------------
 void vtkHierarchicalCADSmoother::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);

@@ -15,8 +15,21 @@
  * SmoothSurfaces off gives the classic fixed-boundary smoother.
  *
  * Output port 0: the smoothed grid, every input array kept, `CADParametricCoordinates` updated, and
- * per-cell `Quality`, `Distortion`, `Inverted`. Output port 1: a vtkTable with the convergence
- * history, one row per sweep. The input is never modified.
+ * per-cell `Quality`, `Distortion`, `Inverted`, `MinimumScaledJacobian` and the statistics field
+ * data of vtkMeshDistortionQuality (the same code), plus field data `SmootherConverged`,
+ * `SmootherSweeps` and `SmootherMessage`. The points are replaced by double-precision points.
+ * Output port 1: a vtkTable with the convergence history, one row per sweep (row 0 = the input):
+ * Sweep, Objective, Delta, MaximumDisplacement, MinimumQuality, MeanQuality, InvertedCount,
+ * NodeVisits, MovedNodes, Seconds. The input is never modified.
+ *
+ * Validation before smoothing: the classification must match the CAD model (tags in range,
+ * vertex nodes on their vertex, parameters evaluating to the node within 1e-6 of the model
+ * size); a mismatch fails the request with the nodes named, or, with
+ * ReprojectInvalidParameters, is repaired by projection. Without a parameter array the
+ * parameters are computed by projection (warning). Cells of the highest dimension are smoothed
+ * (linear triangles/quads in a plane, or tetrahedra, hexahedra, wedges, pyramids); lower
+ * dimensional cells are carried along; other cell types are rejected. Ghost points
+ * (DUPLICATEPOINT) and points of no smoothed cell never move.
  */
 #pragma once
 
@@ -38,8 +51,8 @@ public:
 
   ///@{
   /// Convergence: sweeps stop when the largest node displacement of a sweep, divided by the
-  /// node's local element size, is below Tolerance. Default 1e-3.
-  vtkSetClampMacro(Tolerance, double, 0.0, 1.0);
+  /// node's local element size, is below Tolerance (> 0). Default 1e-3.
+  vtkSetClampMacro(Tolerance, double, 1e-12, 1.0);
   vtkGetMacro(Tolerance, double);
   ///@}
 
@@ -51,7 +64,9 @@ public:
 
   ///@{
   /// When on (default), the regularization delta of h(sigma) is chosen from the mesh at every
-  /// sweep (tiny on valid meshes, larger when elements are inverted). When off, Delta is used.
+  /// sweep (tiny on valid meshes, larger when elements are inverted). When off, Delta is used:
+  /// it has the units of det S, the ratio of an element's measure to that of the unit ideal
+  /// element, i.e. an area (2D) or a volume (3D) in model units. Default 1e-3.
   vtkSetMacro(AutomaticDelta, bool);
   vtkGetMacro(AutomaticDelta, bool);
   vtkBooleanMacro(AutomaticDelta, bool);

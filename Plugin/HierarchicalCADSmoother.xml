@@ -78,7 +78,7 @@
 
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
                             default_values="0.001">
-        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <DoubleRangeDomain name="range" min="1e-12" max="1"/>
         <Documentation>Sweeps stop when the largest node displacement of a sweep, relative to the
           node's local element size, is below this value.</Documentation>
       </DoubleVectorProperty>
@@ -103,8 +103,10 @@
           <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
                                    property="AutomaticDelta" value="0"/>
         </Hints>
-        <Documentation>The regularization parameter used when Automatic Delta is off
-          (relative to the element size, see the documentation).</Documentation>
+        <Documentation>The regularization parameter delta used when Automatic Delta is off. It has
+          the units of det S, the ratio of an element's measure to that of the unit ideal element:
+          an area in 2D, a volume in 3D (model units). Choose it small against the typical element
+          measure; too small a delta gives no gradient through inverted elements.</Documentation>
       </DoubleVectorProperty>
 
       <IntVectorProperty name="SmoothCurves" label="Smooth Curve Nodes" command="SetSmoothCurves"

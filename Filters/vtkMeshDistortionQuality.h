@@ -1,0 +1,54 @@
+/**
+ * @class   vtkMeshDistortionQuality
+ * @brief   Per-cell shape quality of a mesh from the regularized distortion of the paper.
+ *
+ * Adds to the cells of any vtkUnstructuredGrid (input kept, shallow-copied):
+ *  - `Quality` (double): q = 1 / eta_e in [0, 1], 1 for the ideal element, 0 when inverted,
+ *  - `Distortion` (double): eta_e, the L2 norm of the point-wise distortion over the ideal
+ *    element (Eq. 4); +inf when inverted and Delta = 0, the regularized value when Delta > 0,
+ *  - `Inverted` (unsigned char): 1 when the Jacobian determinant is not positive at a corner or
+ *    quadrature point,
+ *  - `MinimumScaledJacobian` (double): the smallest corner scaled Jacobian.
+ * Linear triangles, quadrilaterals, tetrahedra, hexahedra, wedges and pyramids are supported;
+ * other cells get NaN (Inverted 0) and one warning naming their types. 2D cells are measured in
+ * the plane of the 2D part of the mesh.
+ *
+ * Field data: one array per cell type present plus `AllCells`, named `<Type>QualityStatistics`
+ * (for example `TetrahedronQualityStatistics`), 7 components Count, Inverted, Minimum, Maximum,
+ * Mean, StandardDeviation, MinimumScaledJacobian: the rows of the paper's Table 1. Output port 1
+ * holds the same statistics as a vtkTable (one row per type, then `All`).
+ *
+ * The smoother (vtkHierarchicalCADSmoother) computes its output arrays with this filter.
+ */
+#pragma once
+
+#include "hcsFiltersModule.h" // for export macro
+#include "vtkUnstructuredGridAlgorithm.h"
+
+class HCSFILTERS_EXPORT vtkMeshDistortionQuality : public vtkUnstructuredGridAlgorithm
+{
+public:
+  static vtkMeshDistortionQuality* New();
+  vtkTypeMacro(vtkMeshDistortionQuality, vtkUnstructuredGridAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Regularization delta of h(sigma), in units of det S. 0 (default): the plain distortion,
+  /// infinite for inverted cells. > 0: the regularized distortion the smoother minimizes.
+  vtkSetClampMacro(Delta, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(Delta, double);
+  ///@}
+
+protected:
+  vtkMeshDistortionQuality();
+  ~vtkMeshDistortionQuality() override;
+
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double Delta = 0.0;
+
+private:
+  vtkMeshDistortionQuality(const vtkMeshDistortionQuality&) = delete;
+  void operator=(const vtkMeshDistortionQuality&) = delete;
+};
