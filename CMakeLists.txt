@@ -89,9 +89,7 @@ configure_file(Filters/python/__init__.py.in
 install(FILES "${CMAKE_BINARY_DIR}/${hcs_python_destination}/${hcs_python_package}/__init__.py"
   DESTINATION "${hcs_python_destination}/${hcs_python_package}")
 
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/Applications/CMakeLists.txt")
-  add_subdirectory(Applications)
-endif()
+add_subdirectory(Applications)
 
 if(HCS_BUILD_PARAVIEW_PLUGIN)
   paraview_plugin_scan(
