@@ -46,7 +46,14 @@ endif()
 hcs_add_gtests(CAD hcs_cad Gmsh::Gmsh)
 hcs_add_gtests(VTK HierarchicalCADSmoother::Filters hcs_core hcs_cad Gmsh::Gmsh VTK::CommonCore VTK::CommonDataModel
   VTK::CommonExecutionModel VTK::FiltersVerdict VTK::FiltersCore VTK::FiltersGeneral
-  VTK::IOXML VTK::IOLegacy)
+  VTK::IOXML VTK::IOLegacy
+  # The smoother tests check node positions with OpenCASCADE directly (independently of hcs_cad).
+  TKernel TKMath TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo TKShHealing TKXSBase TKSTEP)
+file(GLOB hcs_vtk_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/VTK/Test*.cxx")
+foreach(source IN LISTS hcs_vtk_tests)
+  get_filename_component(name "${source}" NAME_WE)
+  target_include_directories(${name} SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+endforeach()
 
 # ---- Python tests ----------------------------------------------------------------------------
 set(hcs_pythonpath "${CMAKE_BINARY_DIR}/${hcs_python_destination}")
