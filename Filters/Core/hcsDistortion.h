@@ -27,6 +27,8 @@
 #include <Eigen/LU>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace hcs
@@ -145,6 +147,29 @@ inline Eigen::Matrix<double, 3, 3> Cofactor<3>(const Eigen::Matrix<double, 3, 3>
   return C;
 }
 
+/// h^(-1/3) for h > 0, to a few ulps. Why not 1 / std::cbrt: the 3D distortion needs it at
+/// every quadrature point of every evaluation, and glibc's cbrt was the single most expensive
+/// call of a smoothing sweep. An exponent-halving bit estimate (about 3 % off) and four
+/// Newton steps y <- y (4 - h y^3) / 3 (quadratic convergence: 3e-2, 1e-3, 1e-6, 1e-12, ulps)
+/// cost a dozen multiplications. Subnormal and huge h take the library path.
+inline double InverseCubeRoot(double h)
+{
+  if (!(h > 1e-300 && h < 1e300))
+  {
+    return 1.0 / std::cbrt(h);
+  }
+  std::uint64_t bits;
+  std::memcpy(&bits, &h, sizeof bits);
+  bits = 0x553ef0ff289dd796ULL - bits / 3;
+  double y;
+  std::memcpy(&y, &bits, sizeof y);
+  for (int k = 0; k < 4; ++k)
+  {
+    y *= (4.0 - h * y * y * y) * (1.0 / 3.0);
+  }
+  return y;
+}
+
 template<int N>
 inline bool DistortionDeterminantFactor(double sigma,
   double delta,
@@ -167,8 +192,8 @@ inline bool DistortionDeterminantFactor(double sigma,
   }
   else
   {
-    const double c = std::cbrt(h);
-    P = 1.0 / (c * c);
+    const double c = InverseCubeRoot(h);
+    P = c * c;
   }
   // P = h^p, h' = h / r, so P' = p P / r and P'' = p P (p - sigma / r) / r^2: no cancellation,
   // and with delta = 0 (r = sigma) these reduce to the derivatives of sigma^p.
