@@ -171,15 +171,25 @@ struct SurfaceMap
   int Tag;
   ParameterRange URange;
   ParameterRange VRange;
-  /// False for a node that starts outside its trimmed face (see SolveSurfaceNode): it then
-  /// moves on the untrimmed surface, within the face's UV box widened by the box's size.
-  bool Trimmed = true;
+  /// Where trial points may go (see SolveSurfaceNode).
+  enum class Domain
+  {
+    TrimmedFace, ///< inside the trimmed face (UV box and face classifier)
+    UVBox,       ///< inside the face's UV box; containment is checked once, at the end
+    WidenedUVBox ///< the UV box widened by its size: a node that starts outside the face
+  };
+  Domain Allowed = Domain::TrimmedFace;
   bool Normalize(Vector& q) const
   {
-    if (Trimmed)
+    switch (Allowed)
     {
-      return NormalizeParameter(URange, q(0)) && NormalizeParameter(VRange, q(1)) &&
-             Geometry->SurfaceContains(Tag, q(0), q(1));
+      case Domain::TrimmedFace:
+        return NormalizeParameter(URange, q(0)) && NormalizeParameter(VRange, q(1)) &&
+               Geometry->SurfaceContains(Tag, q(0), q(1));
+      case Domain::UVBox:
+        return NormalizeParameter(URange, q(0)) && NormalizeParameter(VRange, q(1));
+      case Domain::WidenedUVBox:
+        break;
     }
     return NormalizeParameter(Widened(URange), q(0)) && NormalizeParameter(Widened(VRange), q(1));
   }
@@ -486,6 +496,19 @@ NodeSolveResult SolveCurveNode(const LocalObjective& objective,
   return result;
 }
 
+namespace
+{
+NodeSolveResult SolveSurfaceNodeOn(const LocalObjective& objective,
+  const GeometryModel& geometry,
+  const SurfaceMap& map,
+  long long node,
+  const double position[3],
+  double u,
+  double v,
+  double localSize,
+  const NewtonOptions& options);
+} // namespace
+
 NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
   const GeometryModel& geometry,
   int tag,
@@ -498,17 +521,45 @@ NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
   double localSize,
   const NewtonOptions& options)
 {
-  SurfaceMap map{ &geometry, tag, uRange, vRange };
   // A node outside its trimmed face (the overhang of a tangled mesh, as in the paper's Fig. 1)
   // must still be able to move back: confining its steps to the face would freeze it where it
   // is, and with it the tangle. It moves on the untrimmed surface until it is inside again;
-  // from then on its steps stay inside the face.
+  // from then on it stays inside the face.
+  //
+  // A node inside its face first moves within the UV box, and the face classifier (a
+  // point-in-polygon test on the trimming loops, the most expensive call of a visit on a
+  // trimmed face) is asked once, about the final point. Only if that point left the face is
+  // the visit redone with every trial point classified.
+  SurfaceMap map{ &geometry, tag, uRange, vRange };
+  double qu = u;
+  double qv = v;
+  const bool inside = NormalizeParameter(uRange, qu) && NormalizeParameter(vRange, qv) &&
+                      geometry.SurfaceContains(tag, qu, qv);
+  map.Allowed = inside ? SurfaceMap::Domain::UVBox : SurfaceMap::Domain::WidenedUVBox;
+  NodeSolveResult result =
+    SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options);
+  if (inside && result.Moved &&
+      !geometry.SurfaceContains(tag, result.Parameters[0], result.Parameters[1]))
   {
-    double qu = u;
-    double qv = v;
-    map.Trimmed = NormalizeParameter(uRange, qu) && NormalizeParameter(vRange, qv) &&
-                  geometry.SurfaceContains(tag, qu, qv);
+    map.Allowed = SurfaceMap::Domain::TrimmedFace;
+    result = SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options);
   }
+  return result;
+}
+
+namespace
+{
+NodeSolveResult SolveSurfaceNodeOn(const LocalObjective& objective,
+  const GeometryModel& geometry,
+  const SurfaceMap& map,
+  long long node,
+  const double position[3],
+  double u,
+  double v,
+  double localSize,
+  const NewtonOptions& options)
+{
+  const int tag = map.Tag;
   NodeSolveResult result =
     Solve(objective, node, map, position, Eigen::Vector2d(u, v), localSize, options);
   if (!result.Moved)
@@ -550,6 +601,7 @@ NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
   }
   return result;
 }
+} // namespace
 
 double CurveObjectiveDerivatives(const LocalObjective& objective,
   const GeometryModel& geometry,
