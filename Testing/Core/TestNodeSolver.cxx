@@ -709,6 +709,70 @@ TEST(NodeSolver, SurfaceNodeStaysInsideTrimmedFace)
   EXPECT_NEAR(problem.Mesh.NodeParameters[9], 0.0, 1e-3);
 }
 
+TEST(NodeSolver, SurfaceNodeOutsideTrimmedFaceMovesBackInside)
+{
+  // Plane z = 0 trimmed to u <= 0.8; the node starts at u = 0.95, outside the face (the overhang
+  // of a tangled mesh), and its optimum, the patch centre u = 0.6, is inside. It must get there
+  // rather than freeze where it starts.
+  AnalyticModel model;
+  model.Surfaces.push_back(
+    hcs_test::MakePlane({ 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, -2, 2, -2, 2));
+  model.Surfaces.back().Contains = [](double u, double v)
+  { return u <= 0.8 && u >= -2 && v >= -2 && v <= 2; };
+  LocalProblem problem;
+  problem.Mesh.Dimension = 2;
+  for (int j = 0; j < 3; ++j)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      const double x = 0.1 + 0.5 * i;
+      const double y = -0.5 + 0.5 * j;
+      const bool centre = i == 1 && j == 1;
+      problem.AddNode({ centre ? 0.95 : x, centre ? 0.1 : y, 0.0 },
+        centre ? 2 : 0,
+        1,
+        centre ? 0.95 : x,
+        centre ? 0.1 : y);
+    }
+  }
+  auto id = [](int i, int j) { return static_cast<long long>(j * 3 + i); };
+  for (int j = 0; j < 2; ++j)
+  {
+    for (int i = 0; i < 2; ++i)
+    {
+      problem.AddCell(hcs::ElementType::Quadrilateral,
+        { id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1) });
+    }
+  }
+  problem.Finish(1e-6);
+  ASSERT_FALSE(model.SurfaceContains(1, 0.95, 0.1));
+  const hcs::ParameterRange ur = model.SurfaceURange(1);
+  const hcs::ParameterRange vr = model.SurfaceVRange(1);
+  for (int visit = 0; visit < 60; ++visit)
+  {
+    const hcs::NodeSolveResult r = hcs::SolveSurfaceNode(*problem.Objective,
+      model,
+      1,
+      ur,
+      vr,
+      4,
+      problem.Point(4),
+      problem.Mesh.NodeParameters[8],
+      problem.Mesh.NodeParameters[9],
+      0.5,
+      Options());
+    ASSERT_LE(r.FinalValue, r.InitialValue);
+    if (!r.Moved)
+    {
+      break;
+    }
+    problem.Commit(4, r);
+  }
+  EXPECT_NEAR(problem.Mesh.NodeParameters[8], 0.6, 1e-4);
+  EXPECT_NEAR(problem.Mesh.NodeParameters[9], 0.0, 1e-4);
+  EXPECT_TRUE(model.SurfaceContains(1, problem.Mesh.NodeParameters[8], 0.0));
+}
+
 // ---- the objective never increases ---------------------------------------------------------
 
 TEST(NodeSolver, VisitNeverIncreasesObjectiveOnRandomConfigurations)
