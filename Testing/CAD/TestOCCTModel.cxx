@@ -530,7 +530,7 @@ TEST(OCCTModel, FastContainmentAgreesWithTheExactClassifier)
   EXPECT_TRUE(sphere->HasNaturalBounds(1));
 }
 
-TEST(OCCTModel, ClassifierTiming)
+TEST(OCCTModel, FastClassifierAgreesOnRandomPointsOfEveryModel)
 {
   // The fast classifier (box test or BRepTopAdaptor_FClass2d, built once) against
   // BRepClass_FaceClassifier (built per query): same answers away from the boundary, and the time
