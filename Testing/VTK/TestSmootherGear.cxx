@@ -1,0 +1,127 @@
+// The paper's gear example (Sec. 6.1.1, Table 1) through the VTK filter: the half-gear hex mesh
+// with every non-vertex node moved at random on its CAD entity (13856 of 16272 hexes inverted)
+// must come back untangled, at least as good as the original mesh smoothed with its boundary
+// fixed, with every curve and surface node on its entity. The CAD checks use an OpenCASCADE
+// reference read from the STEP file on its own (hcsSmootherTestUtilities.h).
+//
+// All checks share one run of each smoothing: CTest runs every test case in its own process, so
+// they are one test case.
+#include "hcsSmootherTestUtilities.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace
+{
+using namespace hcs_test;
+
+TEST(SmootherGear, RandomizedMeshUntangledOnTheCADModel)
+{
+  const std::string step = DataPath("gear_half.step");
+  auto original = ReadMesh(DataPath("gear_half.msh"), step);
+  auto randomized = ReadMesh(DataPath("gear_half_randomized.msh"), step);
+  ASSERT_TRUE(original);
+  ASSERT_TRUE(randomized);
+  const OCCTReference reference(step);
+  ASSERT_TRUE(reference.IsLoaded());
+  const double tolerance = 1e-9 * reference.ModelSize();
+
+  {
+    SCOPED_TRACE("the premise and the reference");
+    // Tangled by corner Jacobians, independently of the quality filter.
+    EXPECT_EQ(CountInvertedByCornerJacobians(original), 0);
+    EXPECT_GT(CountInvertedByCornerJacobians(randomized), randomized->GetNumberOfCells() / 2);
+    // The reference resolves far below the tolerance: the input nodes (gmsh's, on the model to
+    // rounding) measure well under it.
+    const CADDeviation input = reference.PositionDeviation(randomized);
+    EXPECT_EQ(input.BadTags, 0);
+    EXPECT_LE(input.Maximum[1], 0.1 * tolerance) << "curve node " << input.Worst[1];
+    EXPECT_LE(input.Maximum[2], 0.1 * tolerance) << "surface node " << input.Worst[2];
+  }
+
+  const GridSnapshot randomizedBefore(randomized);
+  const SmoothingRun fixed = Smooth(original, step, true);
+  const SmoothingRun hierarchical = Smooth(randomized, step, false);
+  const QualitySummary originalQuality = Summarize(WithQuality(original));
+  const QualitySummary randomizedQuality = Summarize(WithQuality(randomized));
+  const QualitySummary fixedQuality = Summarize(fixed.Grid);
+  const QualitySummary hierarchicalQuality = Summarize(hierarchical.Grid);
+  PrintTableHeader("Table 1, gear (gear_half.msh, gear_half_randomized.msh)");
+  PrintTableRow("original", originalQuality);
+  PrintTableRow("randomized", randomizedQuality);
+  PrintTableRow("original, fixed boundary", fixedQuality, fixed.Seconds);
+  PrintTableRow("randomized, hierarchical", hierarchicalQuality, hierarchical.Seconds);
+  std::printf("fixed: %lld sweeps (%s); hierarchical: %lld sweeps (%s)\n",
+    FieldInteger(fixed.Grid, "SmootherSweeps"),
+    FieldString(fixed.Grid, "SmootherMessage").c_str(),
+    FieldInteger(hierarchical.Grid, "SmootherSweeps"),
+    FieldString(hierarchical.Grid, "SmootherMessage").c_str());
+  ASSERT_TRUE(fixed.Ok) << fixed.LastError;
+  ASSERT_TRUE(hierarchical.Ok) << hierarchical.LastError;
+
+  {
+    SCOPED_TRACE("output contract");
+    for (const std::string& violation : OutputContractViolations(original, fixed))
+    {
+      ADD_FAILURE() << "fixed: " << violation;
+    }
+    for (const std::string& violation : OutputContractViolations(randomized, hierarchical))
+    {
+      ADD_FAILURE() << "hierarchical: " << violation;
+    }
+  }
+
+  {
+    SCOPED_TRACE("quality: Table 1");
+    ASSERT_TRUE(hierarchicalQuality.Valid);
+    ASSERT_TRUE(fixedQuality.Valid);
+    EXPECT_EQ(hierarchicalQuality.Inverted, 0);
+    EXPECT_EQ(CountInvertedByCornerJacobians(hierarchical.Grid), 0);
+    EXPECT_GE(hierarchicalQuality.Minimum, fixedQuality.Minimum);
+    EXPECT_GE(hierarchicalQuality.Mean, fixedQuality.Mean);
+  }
+
+  {
+    SCOPED_TRACE("nodes on the CAD model");
+    const CADDeviation position = reference.PositionDeviation(hierarchical.Grid);
+    EXPECT_EQ(position.BadTags, 0);
+    EXPECT_GT(position.Checked[1], 0);
+    EXPECT_GT(position.Checked[2], 0);
+    EXPECT_LE(position.Maximum[1], tolerance) << "curve node " << position.Worst[1];
+    EXPECT_LE(position.Maximum[2], tolerance) << "surface node " << position.Worst[2];
+    const CADDeviation parameters = reference.ParameterDeviation(hierarchical.Grid);
+    EXPECT_EQ(parameters.BadTags, 0);
+    EXPECT_LE(parameters.Maximum[1], tolerance) << "curve node " << parameters.Worst[1];
+    EXPECT_LE(parameters.Maximum[2], tolerance) << "surface node " << parameters.Worst[2];
+    std::printf("model size %.6g; largest distance to the entity: curves %.3g, surfaces %.3g; "
+                "parameters vs position: curves %.3g, surfaces %.3g\n",
+      reference.ModelSize(),
+      position.Maximum[1],
+      position.Maximum[2],
+      parameters.Maximum[1],
+      parameters.Maximum[2]);
+    EXPECT_EQ(CountMovedVertexNodes(randomized, hierarchical.Grid), 0);
+    EXPECT_EQ(CountMovedVertexNodes(original, fixed.Grid), 0);
+    EXPECT_TRUE(GridSnapshot(randomized) == randomizedBefore) << "the filter modified its input";
+  }
+
+  {
+    SCOPED_TRACE("history");
+    const std::vector<double> inverted = HistoryColumn(hierarchical.History, "InvertedCount");
+    ASSERT_GE(inverted.size(), 2u);
+    EXPECT_EQ(inverted.front(), static_cast<double>(randomizedQuality.Inverted));
+    EXPECT_EQ(inverted.back(), 0.0);
+    for (std::size_t r = 1; r < inverted.size(); ++r)
+    {
+      EXPECT_LE(inverted[r], inverted[r - 1]) << "InvertedCount rises at sweep " << r;
+    }
+    const std::vector<double> visits = HistoryColumn(hierarchical.History, "NodeVisits");
+    for (std::size_t r = 1; r < visits.size(); ++r)
+    {
+      EXPECT_GT(visits[r], 0.0) << "sweep " << r;
+    }
+  }
+}
+
+} // namespace

@@ -1,0 +1,94 @@
+// The paper's propeller example (Sec. 6.1.2, Table 1) through the VTK filter: a valid tet mesh
+// whose thin blades constrain the quality. Smoothing only the interior nodes (boundary fixed) is
+// the paper's "initial" mesh; the hierarchical smoother, which also slides the curve and surface
+// nodes on the CAD model, must reach a higher minimum and mean quality, with no inverted tet and
+// every curve/surface node on its entity (OpenCASCADE reference, hcsSmootherTestUtilities.h).
+//
+// Both smoothings are run once and shared by all checks, hence one test case; the wall times
+// are printed because this is the largest mesh of the suite.
+#include "hcsSmootherTestUtilities.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace
+{
+using namespace hcs_test;
+
+TEST(SmootherPropeller, HierarchicalBeatsFixedBoundary)
+{
+  const std::string step = DataPath("propeller.step");
+  auto input = ReadMesh(DataPath("propeller.msh"), step);
+  ASSERT_TRUE(input);
+  const OCCTReference reference(step);
+  ASSERT_TRUE(reference.IsLoaded());
+  const double tolerance = 1e-9 * reference.ModelSize();
+
+  const GridSnapshot inputBefore(input);
+  const SmoothingRun fixed = Smooth(input, step, true);
+  const SmoothingRun hierarchical = Smooth(input, step, false);
+  const QualitySummary inputQuality = Summarize(WithQuality(input));
+  const QualitySummary fixedQuality = Summarize(fixed.Grid);
+  const QualitySummary hierarchicalQuality = Summarize(hierarchical.Grid);
+  PrintTableHeader("Table 1, propeller (propeller.msh)");
+  PrintTableRow("input", inputQuality);
+  PrintTableRow("fixed boundary (paper: initial)", fixedQuality, fixed.Seconds);
+  PrintTableRow("hierarchical (paper: smoothed)", hierarchicalQuality, hierarchical.Seconds);
+  std::printf("fixed: %lld sweeps (%s); hierarchical: %lld sweeps (%s)\n",
+    FieldInteger(fixed.Grid, "SmootherSweeps"),
+    FieldString(fixed.Grid, "SmootherMessage").c_str(),
+    FieldInteger(hierarchical.Grid, "SmootherSweeps"),
+    FieldString(hierarchical.Grid, "SmootherMessage").c_str());
+  ASSERT_TRUE(fixed.Ok) << fixed.LastError;
+  ASSERT_TRUE(hierarchical.Ok) << hierarchical.LastError;
+
+  {
+    SCOPED_TRACE("output contract");
+    for (const std::string& violation : OutputContractViolations(input, fixed))
+    {
+      ADD_FAILURE() << "fixed: " << violation;
+    }
+    for (const std::string& violation : OutputContractViolations(input, hierarchical))
+    {
+      ADD_FAILURE() << "hierarchical: " << violation;
+    }
+  }
+
+  {
+    SCOPED_TRACE("quality: Table 1");
+    ASSERT_TRUE(fixedQuality.Valid);
+    ASSERT_TRUE(hierarchicalQuality.Valid);
+    EXPECT_EQ(fixedQuality.Inverted, 0);
+    EXPECT_EQ(hierarchicalQuality.Inverted, 0);
+    EXPECT_EQ(CountInvertedByCornerJacobians(hierarchical.Grid), 0);
+    EXPECT_GT(hierarchicalQuality.Minimum, fixedQuality.Minimum);
+    EXPECT_GT(hierarchicalQuality.Mean, fixedQuality.Mean);
+  }
+
+  {
+    SCOPED_TRACE("nodes on the CAD model");
+    const CADDeviation position = reference.PositionDeviation(hierarchical.Grid);
+    EXPECT_EQ(position.BadTags, 0);
+    EXPECT_GT(position.Checked[1], 0);
+    EXPECT_GT(position.Checked[2], 0);
+    EXPECT_LE(position.Maximum[1], tolerance) << "curve node " << position.Worst[1];
+    EXPECT_LE(position.Maximum[2], tolerance) << "surface node " << position.Worst[2];
+    const CADDeviation parameters = reference.ParameterDeviation(hierarchical.Grid);
+    EXPECT_EQ(parameters.BadTags, 0);
+    EXPECT_LE(parameters.Maximum[1], tolerance) << "curve node " << parameters.Worst[1];
+    EXPECT_LE(parameters.Maximum[2], tolerance) << "surface node " << parameters.Worst[2];
+    std::printf("model size %.6g; largest distance to the entity: curves %.3g, surfaces %.3g; "
+                "parameters vs position: curves %.3g, surfaces %.3g\n",
+      reference.ModelSize(),
+      position.Maximum[1],
+      position.Maximum[2],
+      parameters.Maximum[1],
+      parameters.Maximum[2]);
+    EXPECT_EQ(CountMovedVertexNodes(input, hierarchical.Grid), 0);
+    EXPECT_EQ(CountMovedVertexNodes(input, fixed.Grid), 0);
+    EXPECT_TRUE(GridSnapshot(input) == inputBefore) << "the filter modified its input";
+  }
+}
+
+} // namespace
