@@ -1,0 +1,94 @@
+"""The hcsmooth command line: a run on the Fig. 1 quads writes a .vtu and a history CSV, and the
+table it prints agrees with the arrays of the files it wrote (recomputed here with numpy); bad
+command lines exit 2, failures exit 1, with a message and no output file."""
+import csv
+import os
+import subprocess
+import sys
+
+import numpy as np
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
+binary = os.path.join(os.environ["HCS_BINARY_DIR"], "bin", "hcsmooth")
+data = os.environ["HCS_DATA_DIR"]
+out_dir = os.environ["HCS_TEST_OUTPUT_DIR"]
+mesh = os.path.join(data, "fig1_face.msh")
+step = os.path.join(data, "fig1_face.step")
+output = os.path.join(out_dir, "cli_fig1.vtu")
+history = os.path.join(out_dir, "cli_fig1_history.csv")
+failures = []
+
+
+def check(condition, what):
+    if not condition:
+        failures.append(what)
+        print("FAILED:", what)
+
+
+def run(*args):
+    return subprocess.run([binary, *args], capture_output=True, text=True, timeout=600)
+
+
+for path in (output, history):
+    if os.path.exists(path):
+        os.remove(path)
+
+result = run(mesh, "--cad", step, "-o", output, "--history", history, "--max-sweeps", "30")
+print(result.stdout)
+check(result.returncode == 0, "exit code 0 on success, got %d: %s" % (result.returncode,
+                                                                       result.stderr))
+check(os.path.exists(output) and os.path.exists(history), "output and history written")
+
+rows = {}
+for line in result.stdout.splitlines():
+    parts = line.rsplit(None, 2)
+    if len(parts) == 3 and parts[0].strip() in ("elements", "inverted elem.", "minimum",
+                                                 "maximum", "mean", "deviation"):
+        rows[parts[0].strip()] = (float(parts[1]), float(parts[2]))
+check(len(rows) == 6, "six table rows printed, got %s" % sorted(rows))
+
+reader = vtkXMLUnstructuredGridReader()
+reader.SetFileName(output)
+reader.Update()
+grid = reader.GetOutput()
+quality = vtk_to_numpy(grid.GetCellData().GetArray("Quality"))
+inverted = vtk_to_numpy(grid.GetCellData().GetArray("Inverted"))
+check(grid.GetNumberOfCells() == 144, "144 quads written")
+if len(rows) == 6:
+    check(rows["elements"][1] == grid.GetNumberOfCells(), "element count")
+    check(rows["inverted elem."][0] == 8, "8 inverted quads in the input (Data/README.md)")
+    check(rows["inverted elem."][1] == int(inverted.sum()), "inverted count of the output")
+    check(abs(rows["minimum"][1] - quality.min()) < 1e-4, "minimum quality")
+    check(abs(rows["maximum"][1] - quality.max()) < 1e-4, "maximum quality")
+    check(abs(rows["mean"][1] - quality.mean()) < 1e-4, "mean quality")
+    check(abs(rows["deviation"][1] - quality.std()) < 1e-4, "deviation")
+with open(history) as f:
+    table = list(csv.DictReader(f))
+check(1 <= len(table) <= 31, "history rows: %d" % len(table))
+check(int(float(table[-1]["InvertedCount"])) == int(inverted.sum()),
+      "last history row matches the output")
+
+# --dry-run prints the input table only and writes nothing.
+result = run(mesh, "--cad", step, "--dry-run")
+check(result.returncode == 0 and "inverted elem." in result.stdout, "--dry-run")
+
+# Bad command lines: exit 2 with usage or a message.
+for args in ([], [mesh, "--cad", step], [mesh, "--cad", step, "-o", "x.vtk"],
+             [mesh, "--cad", step, "-o", output, "--tolerance", "abc"],
+             [mesh, "--cad", step, "-o", output, "--bogus"]):
+    result = run(*args)
+    check(result.returncode == 2 and result.stderr, "exit 2 for %s" % args)
+
+# Failures: exit 1, message, no output written.
+missing_output = os.path.join(out_dir, "cli_should_not_exist.vtu")
+for args in ([os.path.join(data, "no_such.msh"), "--cad", step, "-o", missing_output],
+             [mesh, "--cad", os.path.join(data, "gear_half.step"), "-o", missing_output]):
+    result = run(*args)
+    check(result.returncode == 1 and result.stderr, "exit 1 for %s: %d" % (args,
+                                                                          result.returncode))
+    check(not os.path.exists(missing_output), "no output after a failure")
+
+if failures:
+    sys.exit(1)
+print("hcsmooth command line: all checks passed")
