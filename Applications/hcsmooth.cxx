@@ -42,7 +42,7 @@ slide on the CAD model CAD (.step/.stp, .iges/.igs, .brep/.brp). Writes OUTPUT (
 options:
   --cad FILE            the CAD model (required)
   -o, --output FILE     the smoothed mesh, VTK XML .vtu (required unless --dry-run)
-  --tolerance X         stop when max displacement / local size < X (default 1e-3)
+  --tolerance X         stop when max displacement / local size < X (default 1e-2)
   --max-sweeps N        at most N sweeps (default 100)
   --delta X             fixed regularization delta (default: automatic)
   --fixed-boundary      smooth interior nodes only (curves and surfaces fixed)
@@ -188,7 +188,7 @@ public:
 int main(int argc, char* argv[])
 {
   std::string input, cad, output, historyFile;
-  double tolerance = 1e-3, delta = -1.0;
+  double tolerance = 1e-2, delta = -1.0;
   int maximumSweeps = 100;
   bool curves = true, surfaces = true, volume = true, reproject = false, dryRun = false,
        quiet = false;

@@ -51,7 +51,9 @@ public:
 
   ///@{
   /// Convergence: sweeps stop when the largest node displacement of a sweep, divided by the
-  /// node's local element size, is below Tolerance (> 0). Default 1e-3.
+  /// node's local element size, is below Tolerance (> 0). Default 1e-2: below that the
+  /// Gauss-Seidel sweeps creep (displacements decay slowly) while the quality changes only in
+  /// its third digit.
   vtkSetClampMacro(Tolerance, double, 1e-12, 1.0);
   vtkGetMacro(Tolerance, double);
   ///@}
@@ -106,7 +108,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   char* CADFileName = nullptr;
-  double Tolerance = 1e-3;
+  double Tolerance = 1e-2;
   int MaximumSweeps = 100;
   bool AutomaticDelta = true;
   double Delta = 1e-3;

@@ -77,7 +77,7 @@
       </StringVectorProperty>
 
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
-                            default_values="0.001">
+                            default_values="0.01">
         <DoubleRangeDomain name="range" min="1e-12" max="1"/>
         <Documentation>Sweeps stop when the largest node displacement of a sweep, relative to the
           node's local element size, is below this value.</Documentation>

@@ -28,7 +28,7 @@ struct SmootherOptions
 {
   /// Converged when the largest node displacement of a sweep, relative to the node's local
   /// element size (mean edge length of its cells on the input mesh), is below Tolerance.
-  double Tolerance = 1e-3;
+  double Tolerance = 1e-2;
   int MaximumSweeps = 100;
   /// < 0: automatic, AutomaticDelta() of the mesh's minimum determinant, recomputed before
   /// every sweep (large while the mesh is tangled, negligible once it is valid).

@@ -44,12 +44,32 @@ assert errors, "no error was reported for a missing CAD file"
 assert algorithm.GetOutputDataObject(0).GetNumberOfPoints() == 0, "output produced without CAD file"
 print("missing CAD file rejected with", len(errors), "error event(s)")
 
-# With the bundled CAD file the plumbing runs through.
+# A CAD file but no classification arrays: an error naming them.
 smoother.CADFileName = os.path.join(data_dir, "tiny_box.step")
 errors.clear()
 smoother.UpdatePipeline()
+assert errors, "no error was reported for missing classification arrays"
+print("missing classification arrays rejected with", len(errors), "error event(s)")
+
+# Classified as interior nodes of the box's solid: the filter runs and adds its arrays.
+from vtkmodules.vtkCommonCore import vtkIntArray  # noqa: E402
+for name, value in (("CADEntityDimension", 3), ("CADEntityTag", 1)):
+    array = vtkIntArray()
+    array.SetName(name)
+    for _ in range(4):
+        array.InsertNextValue(value)
+    grid.GetPointData().AddArray(array)
+grid.Modified()
+producer.MarkModified(producer)
+# The array selections were initialised when the input had no arrays: choose them now.
+smoother.CADEntityDimension = ["POINTS", "CADEntityDimension"]
+smoother.CADEntityTag = ["POINTS", "CADEntityTag"]
+errors.clear()
+smoother.UpdatePipeline()
 output = servermanager.Fetch(smoother)
-assert not errors, "unexpected error with a CAD file"
+assert not errors, "unexpected error with a classified grid: %s" % errors
 assert output.GetNumberOfCells() == 1, output.GetNumberOfCells()
-print("filter ran with CAD file; cells:", output.GetNumberOfCells())
+assert output.GetCellData().GetArray("Quality") is not None, "no Quality array"
+print("filter ran with CAD file; cells:", output.GetNumberOfCells(), "quality:",
+      output.GetCellData().GetArray("Quality").GetValue(0))
 sys.exit(0)
