@@ -41,7 +41,7 @@
       <OutputPort name="Mesh" index="0"/>
       <OutputPort name="Statistics" index="1"/>
       <Hints>
-        <ShowInMenu category="Hierarchical CAD Smoother"/>
+        <ShowInMenu category="Mesh Quality"/>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -122,7 +122,7 @@ double ElementMeasure(const ReferenceElement& ref, const double* X);
 
 /// Point-wise unregularised distortion eta(S_corner) at every corner frame, into `values`
 /// (NumberOfCornerFrames() doubles, +inf at inverted corners). For quadrilaterals and
-/// hexahedra, 1 / min over corners equals Verdict's quad/hex "shape"; for triangles and
+/// hexahedra, 1 / (max over corners) equals Verdict's quad/hex "shape"; for triangles and
 /// tetrahedra the corner Jacobian equals S and 1 / eta is Verdict's "shape".
 void CornerDistortions(const ReferenceElement& ref, const double* X, double* values);
 
