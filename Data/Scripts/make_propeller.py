@@ -61,9 +61,12 @@ def main():
 
     C.init()
     step = C.data_path("propeller.step")
-    gmsh.model.add("propeller")
-    build_geometry()
-    C.write_step(step)
+    # With --output (e.g. the 1M-tet benchmark mesh) the committed STEP file is reused, not
+    # rewritten: its header carries a time stamp, so rewriting would dirty the checkout.
+    if args.output is None or not os.path.exists(step):
+        gmsh.model.add("propeller")
+        build_geometry()
+        C.write_step(step)
 
     C.reopen_step(step)
     C.set_msh_options(binary=True)  # binary keeps the committed file small
