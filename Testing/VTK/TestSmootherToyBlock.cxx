@@ -1,0 +1,60 @@
+// The paper's toy solid (Sec. 6.2, Table 2, linear rows): 104 hexahedra with curved faces, 12 of
+// them inverted. The hierarchical smoother must give a valid mesh with a higher minimum and mean
+// quality and a lower deviation than the input, every curve/surface node on its entity
+// (OpenCASCADE reference), and CAD vertices untouched.
+#include "hcsSmootherTestUtilities.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace
+{
+using namespace hcs_test;
+
+TEST(SmootherToyBlock, LinearHexMeshUntangledOnItsCurvedFaces)
+{
+  const std::string step = DataPath("toy_block.step");
+  auto input = ReadMesh(DataPath("toy_block.msh"), step);
+  ASSERT_TRUE(input);
+  const OCCTReference reference(step);
+  ASSERT_TRUE(reference.IsLoaded());
+  const double tolerance = 1e-9 * reference.ModelSize();
+
+  const GridSnapshot inputBefore(input);
+  const SmoothingRun fixed = Smooth(input, step, true);
+  const SmoothingRun hierarchical = Smooth(input, step, false);
+  ASSERT_TRUE(fixed.Ok) << fixed.LastError;
+  ASSERT_TRUE(hierarchical.Ok) << hierarchical.LastError;
+  const QualitySummary inputQuality = Summarize(WithQuality(input));
+  const QualitySummary fixedQuality = Summarize(fixed.Grid);
+  const QualitySummary hierarchicalQuality = Summarize(hierarchical.Grid);
+  PrintTableHeader("Table 2, toy block, linear (toy_block.msh)");
+  PrintTableRow("input", inputQuality);
+  PrintTableRow("fixed boundary", fixedQuality, fixed.Seconds);
+  PrintTableRow("hierarchical", hierarchicalQuality, hierarchical.Seconds);
+
+  for (const std::string& violation : OutputContractViolations(input, hierarchical))
+  {
+    ADD_FAILURE() << "hierarchical: " << violation;
+  }
+  ASSERT_TRUE(inputQuality.Valid && hierarchicalQuality.Valid && fixedQuality.Valid);
+  EXPECT_EQ(inputQuality.Count, 104);
+  EXPECT_EQ(CountInvertedByCornerJacobians(input), 12);
+  EXPECT_EQ(hierarchicalQuality.Inverted, 0);
+  EXPECT_EQ(CountInvertedByCornerJacobians(hierarchical.Grid), 0);
+  EXPECT_GT(hierarchicalQuality.Minimum, inputQuality.Minimum);
+  EXPECT_GT(hierarchicalQuality.Mean, inputQuality.Mean);
+  EXPECT_GT(hierarchicalQuality.Minimum, fixedQuality.Minimum);
+  EXPECT_GT(hierarchicalQuality.Mean, fixedQuality.Mean);
+
+  const CADDeviation position = reference.PositionDeviation(hierarchical.Grid);
+  EXPECT_EQ(position.BadTags, 0);
+  EXPECT_GT(position.Checked[1], 0);
+  EXPECT_GT(position.Checked[2], 0);
+  EXPECT_LE(position.Maximum[1], tolerance) << "curve node " << position.Worst[1];
+  EXPECT_LE(position.Maximum[2], tolerance) << "surface node " << position.Worst[2];
+  EXPECT_EQ(CountMovedVertexNodes(input, hierarchical.Grid), 0);
+  EXPECT_TRUE(GridSnapshot(input) == inputBefore) << "the filter modified its input";
+}
+} // namespace
