@@ -340,6 +340,15 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   // stay valid), otherwise in the mesh plane.
   const int faceCount = Geometry_ != nullptr ? Geometry_->NumberOfEntities(2) : 0;
 
+  // Progress is measured against the number of sweeps the run is expected to take: the
+  // maximum at first, then, from the second sweep on, the sweep at which the displacement,
+  // decaying geometrically from its first-sweep value as it has so far, would reach the
+  // tolerance. Most runs converge long before MaximumSweeps; measured against it, the bar would
+  // crawl to a third and jump to the end.
+  double expectedSweeps = static_cast<double>(sweeps);
+  double firstDisplacement = 0.0;
+  double reported = 0.0;
+
   for (int sweep = 1; sweep <= sweeps; ++sweep)
   {
     double maximumDisplacement = 0.0;
@@ -426,8 +435,9 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
       visitsSinceProgress = 0;
       const double inSweep =
         visitsPerSweep > 0 ? static_cast<double>(visits) / static_cast<double>(visitsPerSweep) : 1;
-      const double fraction = std::min(1.0, (sweep - 1 + inSweep) / static_cast<double>(sweeps));
-      return progress(fraction);
+      // Never backwards, and never "done" before the end: expectedSweeps may change.
+      reported = std::max(reported, std::min(0.99, (sweep - 1 + inSweep) / expectedSweeps));
+      return progress(reported);
     };
 
     bool aborted = false;
@@ -474,6 +484,16 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     {
       result.Converged = true;
       break;
+    }
+    if (sweep == 1)
+    {
+      firstDisplacement = maximumDisplacement;
+    }
+    else if (maximumDisplacement < firstDisplacement)
+    {
+      const double done = std::log(firstDisplacement / maximumDisplacement) /
+                          std::log(firstDisplacement / Options_.Tolerance);
+      expectedSweeps = std::clamp(sweep / done, sweep + 1.0, static_cast<double>(sweeps));
     }
   }
   if (sweeps == 0)
