@@ -35,6 +35,7 @@ target_compile_options(hcs_pedantic INTERFACE -Wpedantic)
 
 # ---- dependencies ----------------------------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED) # oneTBB: the parallel interior-node stage of the core
 if(HCS_CORE_ONLY)
   add_subdirectory(Filters/Core)
   if(HCS_BUILD_TESTING)

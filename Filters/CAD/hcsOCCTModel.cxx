@@ -344,6 +344,27 @@ std::unique_ptr<OCCTModel> OCCTModel::Load(const std::string& path, std::string&
   return model;
 }
 
+std::unique_ptr<GeometryModel> OCCTModel::CloneForThread() const
+{
+  std::unique_ptr<OCCTModel> clone(new OCCTModel);
+  clone->Impl->FileName = this->Impl->FileName;
+  clone->Impl->Format = this->Impl->Format;
+  clone->Impl->Shape = this->Impl->Shape;
+  std::string error;
+  try
+  {
+    if (!clone->Impl->BuildCaches(error))
+    {
+      return nullptr;
+    }
+  }
+  catch (const Standard_Failure&)
+  {
+    return nullptr;
+  }
+  return clone;
+}
+
 bool OCCTModel::Internals::BuildCaches(std::string& error)
 {
   const TopAbs_ShapeEnum kinds[4] = { TopAbs_VERTEX, TopAbs_EDGE, TopAbs_FACE, TopAbs_SOLID };

@@ -26,6 +26,10 @@ public:
   OCCTModel& operator=(const OCCTModel&) = delete;
 
   // ---- hcs::GeometryModel ----
+  /// Shares the (read-only) shape and rebuilds every adaptor, classifier and cache: OCCT's
+  /// B-spline evaluation caches and ShapeAnalysis_Surface are mutable, so each thread needs its
+  /// own.
+  std::unique_ptr<GeometryModel> CloneForThread() const override;
   int NumberOfEntities(int dim) const override;
   double ModelSize() const override;
   void VertexPoint(int tag, double p[3]) const override;

@@ -8,6 +8,8 @@
 // cache whatever adaptor or classifier they need per entity at load time.
 #pragma once
 
+#include <memory>
+
 namespace hcs
 {
 
@@ -44,8 +46,15 @@ public:
 
   /// Point, first partial derivatives and second partial derivatives of surface `tag` at (u,v).
   /// Any output pointer may be null. Degenerate points (poles, apex) must return finite values.
-  virtual void SurfaceD2(int tag, double u, double v, double p[3], double du[3], double dv[3],
-    double duu[3], double duv[3], double dvv[3]) const = 0;
+  virtual void SurfaceD2(int tag,
+    double u,
+    double v,
+    double p[3],
+    double du[3],
+    double dv[3],
+    double duu[3],
+    double duv[3],
+    double dvv[3]) const = 0;
 
   /// True when (u,v) lies inside the trimmed face (or on its boundary), not only its surface.
   virtual bool SurfaceContains(int tag, double u, double v) const = 0;
@@ -55,8 +64,18 @@ public:
   virtual bool ProjectOnCurve(int tag, const double p[3], double& t, double& distance) const = 0;
 
   /// Nearest parameters on face `tag` to point p (restricted to the trimmed face).
-  virtual bool ProjectOnSurface(
-    int tag, const double p[3], double& u, double& v, double& distance) const = 0;
+  virtual bool ProjectOnSurface(int tag,
+    const double p[3],
+    double& u,
+    double& v,
+    double& distance) const = 0;
+
+  /// An independent model of the same geometry (same numbering, same answers) that another
+  /// thread may evaluate while this one is in use. The smoother visits the curve and surface
+  /// nodes of one colour concurrently with one model per thread. Null (the default) when the
+  /// implementation cannot provide one: those stages then run on the calling thread. A model
+  /// without mutable state may return a plain copy.
+  virtual std::unique_ptr<GeometryModel> CloneForThread() const { return nullptr; }
 };
 
 } // namespace hcs

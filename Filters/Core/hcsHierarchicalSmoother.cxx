@@ -1,8 +1,11 @@
 #include "hcsHierarchicalSmoother.h"
 
+#include "hcsCurveBracket.h"
 #include "hcsDistortion.h"
 #include "hcsLocalObjective.h"
+#include "hcsNodeClassification.h"
 #include "hcsNodeSolver.h"
+#include "hcsParallel.h"
 #include "hcsPlanarFrame.h"
 #include "hcsReferenceElement.h"
 #include "hcsRegularization.h"
@@ -11,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 namespace hcs
@@ -23,6 +27,50 @@ namespace
 constexpr int MaximumElementCoordinates = 24;
 // Progress is reported (and abort checked) every this many node visits.
 constexpr long long ProgressInterval = 256;
+
+// Greedy colouring of `list`: nodes of one colour share no cell. Visiting a colour's nodes in
+// any order (or concurrently) gives the same result, because a visit reads only the cells of
+// its node and writes only that node. Nodes keep the order of `list` within their colour.
+std::vector<std::vector<long long>> ColourIndependentNodes(const SmoothingMesh& mesh,
+  const SmoothingTopology& topology,
+  const std::vector<long long>& list)
+{
+  std::vector<int> colour(static_cast<std::size_t>(mesh.NumberOfNodes()), -1);
+  std::vector<long long> usedBy; // usedBy[c] == n: colour c is taken by a neighbour of n
+  std::vector<std::vector<long long>> colours;
+  for (const long long n : list)
+  {
+    const auto i = static_cast<std::size_t>(n);
+    for (long long k = topology.NodeCellOffsets[i]; k < topology.NodeCellOffsets[i + 1]; ++k)
+    {
+      const long long cell = topology.NodeCells[static_cast<std::size_t>(k)];
+      for (long long a = mesh.CellOffsets[static_cast<std::size_t>(cell)];
+           a < mesh.CellOffsets[static_cast<std::size_t>(cell) + 1];
+           ++a)
+      {
+        const int c =
+          colour[static_cast<std::size_t>(mesh.CellConnectivity[static_cast<std::size_t>(a)])];
+        if (c >= 0)
+        {
+          usedBy[static_cast<std::size_t>(c)] = n;
+        }
+      }
+    }
+    std::size_t c = 0;
+    while (c < colours.size() && usedBy[c] == n)
+    {
+      ++c;
+    }
+    if (c == colours.size())
+    {
+      colours.emplace_back();
+      usedBy.push_back(-1);
+    }
+    colour[i] = static_cast<int>(c);
+    colours[c].push_back(n);
+  }
+  return colours;
+}
 
 // The state of the whole mesh at the working coordinates: one pass over the cells.
 struct MeshState
@@ -38,36 +86,69 @@ struct MeshState
 MeshState EvaluateState(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const LocalObjective& objective,
-  bool withObjective)
+  bool withObjective,
+  ThreadArena& arena)
 {
-  MeshState state;
-  double X[MaximumElementCoordinates];
-  double minimumDeterminant = std::numeric_limits<double>::infinity();
-  double minimumQuality = std::numeric_limits<double>::infinity();
-  double sumQuality = 0.0;
-  double sumMeasure = 0.0;
-  const long long cells = mesh.NumberOfCells();
-  for (long long c = 0; c < cells; ++c)
+  // Fixed blocks of cells, summed in block order: the same floating-point sums whatever the
+  // number of threads, so the history (and the automatic delta) does not depend on it.
+  struct Partial
   {
-    const ReferenceElement& ref = *topology.CellReference[static_cast<std::size_t>(c)];
-    objective.GatherCell(c, -1, nullptr, X);
-    const ElementQuality quality = EvaluateElementQuality(ref, X);
-    minimumDeterminant = std::min(minimumDeterminant, quality.MinimumDeterminant);
-    minimumQuality = std::min(minimumQuality, quality.Quality);
-    sumQuality += quality.Quality;
-    state.Inverted += quality.Inverted ? 1 : 0;
-    sumMeasure += std::abs(ElementMeasure(ref, X));
-    if (withObjective)
+    double Objective = 0.0;
+    double MinimumDeterminant = std::numeric_limits<double>::infinity();
+    double MinimumQuality = std::numeric_limits<double>::infinity();
+    double SumQuality = 0.0;
+    double SumMeasure = 0.0;
+    long long Inverted = 0;
+  };
+  constexpr long long BlockSize = 1024;
+  const long long cells = mesh.NumberOfCells();
+  const long long blocks = (cells + BlockSize - 1) / BlockSize;
+  std::vector<Partial> partials(static_cast<std::size_t>(blocks));
+  arena.ParallelFor(blocks,
+    1,
+    [&](std::ptrdiff_t first, std::ptrdiff_t last, int /*thread*/)
     {
-      state.Objective += ElementObjective(ref, X, objective.Delta());
-    }
+      double X[MaximumElementCoordinates];
+      for (std::ptrdiff_t b = first; b < last; ++b)
+      {
+        Partial& p = partials[static_cast<std::size_t>(b)];
+        const long long end = std::min(cells, (b + 1) * BlockSize);
+        for (long long c = b * BlockSize; c < end; ++c)
+        {
+          const ReferenceElement& ref = *topology.CellReference[static_cast<std::size_t>(c)];
+          objective.GatherCell(c, -1, nullptr, X);
+          const ElementQuality quality = EvaluateElementQuality(ref, X);
+          p.MinimumDeterminant = std::min(p.MinimumDeterminant, quality.MinimumDeterminant);
+          p.MinimumQuality = std::min(p.MinimumQuality, quality.Quality);
+          p.SumQuality += quality.Quality;
+          p.Inverted += quality.Inverted ? 1 : 0;
+          p.SumMeasure += std::abs(ElementMeasure(ref, X));
+          if (withObjective)
+          {
+            p.Objective += ElementObjective(ref, X, objective.Delta());
+          }
+        }
+      }
+    });
+  MeshState state;
+  Partial total;
+  for (const Partial& p : partials)
+  {
+    total.Objective += p.Objective;
+    total.MinimumDeterminant = std::min(total.MinimumDeterminant, p.MinimumDeterminant);
+    total.MinimumQuality = std::min(total.MinimumQuality, p.MinimumQuality);
+    total.SumQuality += p.SumQuality;
+    total.SumMeasure += p.SumMeasure;
+    total.Inverted += p.Inverted;
   }
+  state.Objective = total.Objective;
+  state.Inverted = total.Inverted;
   if (cells > 0)
   {
-    state.MinimumDeterminant = minimumDeterminant;
-    state.MinimumQuality = minimumQuality;
-    state.MeanQuality = sumQuality / static_cast<double>(cells);
-    const double mean = sumMeasure / static_cast<double>(cells);
+    state.MinimumDeterminant = total.MinimumDeterminant;
+    state.MinimumQuality = total.MinimumQuality;
+    state.MeanQuality = total.SumQuality / static_cast<double>(cells);
+    const double mean = total.SumMeasure / static_cast<double>(cells);
     state.ReferenceDeterminant = mean > 0.0 ? mean : 1.0;
   }
   return state;
@@ -294,6 +375,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     coordinates = planeCoordinates.data();
   }
   LocalObjective objective(mesh, topology, coordinates, planar ? &frame : nullptr);
+  ThreadArena arena(Options_.Threads > 0 ? Options_.Threads : DefaultThreadCount());
 
   auto chooseDelta = [this](const MeshState& state)
   {
@@ -315,10 +397,10 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   };
 
   // Sweep 0: the input state, its objective with the delta the first sweep will use.
-  MeshState state = EvaluateState(mesh, topology, objective, false);
+  MeshState state = EvaluateState(mesh, topology, objective, false, arena);
   double delta = chooseDelta(state);
   objective.SetDelta(delta);
-  state = EvaluateState(mesh, topology, objective, true);
+  state = EvaluateState(mesh, topology, objective, true, arena);
   record(0, state, delta);
 
   NewtonOptions newton;
@@ -335,6 +417,48 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     result.Message = "aborted before the first sweep";
     return result;
   }
+
+  // Every stage visits its nodes colour by colour (ColourIndependentNodes): nodes of one colour
+  // share no cell, so their visits are independent and run in parallel. Stages that evaluate the
+  // CAD model do so with one model per thread (GeometryModel::CloneForThread), or serially when
+  // the model cannot be cloned. The order, hence the result, is the same for any thread count.
+  // Curve nodes move between their neighbours along the curve (see hcsCurveBracket.h).
+  const CurveBrackets brackets = curveNodes.empty()
+                                   ? CurveBrackets()
+                                   : CurveBrackets::Build(mesh, topology, *Geometry_, curveNodes);
+
+  const Stage interiorStage = planar ? Stage::Plane : Stage::Volume;
+  const std::vector<std::vector<long long>> stageBatches[3] = { ColourIndependentNodes(
+                                                                  mesh, topology, curveNodes),
+    ColourIndependentNodes(mesh, topology, surfaceNodes),
+    ColourIndependentNodes(mesh, topology, interiorNodes) };
+  const Stage stages[3] = { Stage::Curve, Stage::Surface, interiorStage };
+  std::size_t largestBatch = 0;
+  for (const auto& batches : stageBatches)
+  {
+    for (const std::vector<long long>& batch : batches)
+    {
+      largestBatch = std::max(largestBatch, batch.size());
+    }
+  }
+  std::vector<double> displacements(largestBatch);
+  std::vector<std::unique_ptr<GeometryModel>> clones;
+  std::vector<const GeometryModel*> geometries(1, Geometry_);
+  if (needsGeometry || planar)
+  {
+    for (int t = 1; Geometry_ != nullptr && t < arena.Threads(); ++t)
+    {
+      clones.push_back(Geometry_->CloneForThread());
+      if (!clones.back())
+      {
+        clones.clear();
+        geometries.resize(1);
+        break;
+      }
+      geometries.push_back(clones.back().get());
+    }
+  }
+  const bool geometryPerThread = static_cast<int>(geometries.size()) == arena.Threads();
 
   // Planar-mesh interior nodes move on their face when the geometry knows it (the parameters
   // stay valid), otherwise in the mesh plane.
@@ -355,7 +479,10 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     long long visits = 0;
     long long moved = 0;
 
-    auto visit = [&](long long n, Stage stage)
+    // One node visit: solves, writes the node (and its parameters) and returns its displacement
+    // relative to the local size, or -1 when it did not move. Touches nothing but node n, so
+    // visits of nodes that share no cell can run concurrently.
+    auto solve = [&](long long n, Stage stage, const GeometryModel* geometry) -> double
     {
       const auto i = static_cast<std::size_t>(n);
       double* point = mesh.Points.data() + 3 * n;
@@ -371,9 +498,12 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
       {
         case Stage::Curve:
           solved = SolveCurveNode(objective,
-            *Geometry_,
+            *geometry,
             tag,
-            curveRanges[static_cast<std::size_t>(tag)],
+            brackets.Bracket(n,
+              parameters[0],
+              mesh.NodeParameters.data(),
+              curveRanges[static_cast<std::size_t>(tag)]),
             n,
             point,
             parameters[0],
@@ -382,7 +512,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
           break;
         case Stage::Surface:
           solved = SolveSurfaceNode(objective,
-            *Geometry_,
+            *geometry,
             tag,
             uRanges[static_cast<std::size_t>(tag)],
             vRanges[static_cast<std::size_t>(tag)],
@@ -400,28 +530,39 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
           solved = SolvePlaneNode(objective, frame, n, point, size, newton);
           break;
       }
-      ++visits;
       if (!solved.Moved)
       {
-        return;
+        return -1.0;
       }
-      ++moved;
       const double dx = solved.Position[0] - point[0];
       const double dy = solved.Position[1] - point[1];
       const double dz = solved.Position[2] - point[2];
-      maximumDisplacement =
-        std::max(maximumDisplacement, std::sqrt(dx * dx + dy * dy + dz * dz) / size);
+      const double displacement = std::sqrt(dx * dx + dy * dy + dz * dz) / size;
       point[0] = solved.Position[0];
       point[1] = solved.Position[1];
       point[2] = solved.Position[2];
       if (stage == Stage::Curve || stage == Stage::Surface)
       {
-        parameters[0] = solved.Parameters[0];
+        // A bracket of a periodic edge is unwrapped around t: store the wrapped parameter.
+        parameters[0] =
+          stage == Stage::Curve
+            ? WrapParameter(curveRanges[static_cast<std::size_t>(tag)], solved.Parameters[0])
+            : solved.Parameters[0];
         parameters[1] = stage == Stage::Curve ? parameters[1] : solved.Parameters[1];
       }
       if (planar)
       {
         frame.Project(point, planeCoordinates.data() + 2 * n);
+      }
+      return displacement;
+    };
+    auto count = [&](double displacement)
+    {
+      ++visits;
+      if (displacement >= 0.0)
+      {
+        ++moved;
+        maximumDisplacement = std::max(maximumDisplacement, displacement);
       }
     };
 
@@ -441,25 +582,38 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     };
 
     bool aborted = false;
-    for (const long long n : curveNodes)
+    for (int k = 0; k < 3 && !aborted; ++k)
     {
-      visit(n, Stage::Curve);
-      if (!report())
+      // Volume nodes never touch the CAD model; the others may (plane nodes on their face).
+      const bool parallel = stages[k] == Stage::Volume || geometryPerThread || Geometry_ == nullptr;
+      for (std::size_t b = 0; !aborted && b < stageBatches[k].size(); ++b)
       {
-        aborted = true;
-        break;
+        const std::vector<long long>& batch = stageBatches[k][b];
+        const auto size = static_cast<std::ptrdiff_t>(batch.size());
+        auto body = [&](std::ptrdiff_t begin, std::ptrdiff_t end, int thread)
+        {
+          for (std::ptrdiff_t v = begin; v < end; ++v)
+          {
+            displacements[static_cast<std::size_t>(v)] = solve(batch[static_cast<std::size_t>(v)],
+              stages[k],
+              geometries[static_cast<std::size_t>(thread)]);
+          }
+        };
+        if (parallel)
+        {
+          arena.ParallelFor(size, 4, body);
+        }
+        else
+        {
+          body(0, size, 0);
+        }
+        for (std::ptrdiff_t v = 0; v < size; ++v)
+        {
+          count(displacements[static_cast<std::size_t>(v)]);
+        }
+        visitsSinceProgress += size;
+        aborted = !report();
       }
-    }
-    for (std::size_t k = 0; !aborted && k < surfaceNodes.size(); ++k)
-    {
-      visit(surfaceNodes[k], Stage::Surface);
-      aborted = !report();
-    }
-    const Stage interiorStage = planar ? Stage::Plane : Stage::Volume;
-    for (std::size_t k = 0; !aborted && k < interiorNodes.size(); ++k)
-    {
-      visit(interiorNodes[k], interiorStage);
-      aborted = !report();
     }
     if (aborted)
     {
@@ -472,7 +626,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
 
     // The objective of the sweep with its own delta (monotone within the sweep), then the delta
     // of the next sweep from the new minimum determinant.
-    state = EvaluateState(mesh, topology, objective, true);
+    state = EvaluateState(mesh, topology, objective, true, arena);
     record(sweep, state, delta);
     result.History.back().MaximumDisplacement = maximumDisplacement;
     result.History.back().NodeVisits = visits;

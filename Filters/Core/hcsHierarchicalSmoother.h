@@ -1,6 +1,7 @@
 // Algorithm 1 of the paper: a block non-linear Gauss-Seidel minimisation of the mesh distortion
 // objective, one node at a time, in the hierarchical order curve nodes, surface nodes, interior
-// nodes, repeated until the nodes stop moving.
+// nodes, repeated until the nodes stop moving. Interior nodes of a volume mesh are visited colour
+// by colour (graph colouring: no two nodes of a colour share a cell), each colour in parallel.
 //
 // Why hierarchical: a curve node's position constrains the faces and cells around it, and a
 // face node constrains the cells; improving the lower-dimensional entities first lets the
@@ -38,6 +39,12 @@ struct SmootherOptions
   bool SmoothVolume = true;
   /// Newton iterations per node visit: the sweep iterates, so a visit needs only a decrease.
   int NewtonIterationsPerVisit = 4;
+  /// Threads for the interior-node stage and the per-sweep mesh evaluation; 0: every core
+  /// available (TBB's default). The result does not depend on it: interior nodes are visited
+  /// colour by colour (no two nodes of a colour share a cell), in the same order for any count.
+  /// Curve and surface nodes are visited on the calling thread (the CAD model is not
+  /// thread-safe).
+  int Threads = 0;
 };
 
 struct SweepRecord

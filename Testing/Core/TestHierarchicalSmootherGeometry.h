@@ -13,6 +13,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <random>
 #include <utility>
 #include <vector>
@@ -129,6 +130,13 @@ public:
                   (x[2] - p[2]) * (x[2] - p[2]));
     return true;
   }
+  /// Closed forms have no mutable state: a copy serves another thread. Only when
+  /// ThreadSafeClones is set, so the default tests also cover the serial fallback.
+  std::unique_ptr<hcs::GeometryModel> CloneForThread() const override
+  {
+    return ThreadSafeClones ? std::make_unique<AnalyticModel>(*this) : nullptr;
+  }
+  bool ThreadSafeClones = false;
 
   Vec3 CurvePoint(int tag, double t) const
   {

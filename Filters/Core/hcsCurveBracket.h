@@ -1,0 +1,51 @@
+// The interval a curve node may move in: between its neighbours along the curve.
+//
+// Why: a curve node moves in its parameter t only, one node at a time. A long step can carry it
+// past the next node on the curve, reversing their order; the cells between them are then
+// folded, and undoing the fold would need the two nodes to pass through each other, through a
+// degenerate cell, which the objective's barrier forbids. The mesh is stuck in a tangled local
+// minimum (this happened on the paper's Fig. 1 quad mesh). Keeping each node strictly between
+// its neighbours' current parameters prevents the swap; a node whose neighbours are already on
+// one side (an input that is swapped) is left free so it can find its way back.
+#pragma once
+
+#include "hcsGeometryModel.h"
+#include "hcsSmoothingMesh.h"
+
+#include <vector>
+
+namespace hcs
+{
+
+class CurveBrackets
+{
+public:
+  /// For every curve node (dimension 1) of `nodes`: the nodes joined to it by a cell edge that
+  /// lie on the same curve, and the CAD vertices joined to it that are an end of its edge (their
+  /// parameter: the end of the range they coincide with, within 1e-6 of the model size).
+  static CurveBrackets Build(const SmoothingMesh& mesh,
+    const SmoothingTopology& topology,
+    const GeometryModel& geometry,
+    const std::vector<long long>& nodes);
+
+  /// The range node n may move in from parameter t: the edge's range narrowed to lie strictly
+  /// inside (by `margin` of each gap) the nearest neighbour parameters below and above t, or
+  /// the edge's range itself when t is not between two neighbours. For a periodic edge the
+  /// result is an unwrapped, non-periodic interval around t (wrap the solution back).
+  ParameterRange Bracket(long long n,
+    double t,
+    const double* nodeParameters,
+    const ParameterRange& edge,
+    double margin = 0.01) const;
+
+private:
+  struct Neighbour
+  {
+    long long Node = -1;    ///< curve node, or -1 for a CAD vertex with a fixed parameter
+    double Parameter = 0.0; ///< the vertex's parameter on the edge (when Node == -1)
+  };
+  std::vector<long long> Offsets_; ///< per mesh node, into Neighbours_ (empty ranges if none)
+  std::vector<Neighbour> Neighbours_;
+};
+
+} // namespace hcs
