@@ -50,6 +50,7 @@ options:
   --no-surfaces         do not move surface nodes
   --no-volume           do not move interior nodes
   --reproject           recompute mismatching node parameters by projection instead of failing
+  --threads N           threads (default 0: every core; the result does not depend on it)
   --history FILE        write the convergence history (one row per sweep) as CSV
   --dry-run             print the input's quality table and stop
   -q, --quiet           print only errors
@@ -109,7 +110,8 @@ void PrintTable(const Statistics& before, const Statistics* after)
     std::printf(" %12s", "smoothed");
   }
   std::printf("\n");
-  auto row = [&](const char* name, double a, double b, bool integer) {
+  auto row = [&](const char* name, double a, double b, bool integer)
+  {
     if (integer)
     {
       std::printf("%-16s %12.0f", name, a);
@@ -190,12 +192,14 @@ int main(int argc, char* argv[])
   std::string input, cad, output, historyFile;
   double tolerance = 1e-2, delta = -1.0;
   int maximumSweeps = 100;
+  int threads = 0;
   bool curves = true, surfaces = true, volume = true, reproject = false, dryRun = false,
        quiet = false;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
-    auto value = [&](const char* name) -> const char* {
+    auto value = [&](const char* name) -> const char*
+    {
       if (i + 1 >= argc)
       {
         std::cerr << "hcsmooth: " << name << " needs a value\n";
@@ -203,7 +207,8 @@ int main(int argc, char* argv[])
       }
       return argv[++i];
     };
-    auto number = [&](const char* name) {
+    auto number = [&](const char* name)
+    {
       const char* text = value(name);
       char* end = nullptr;
       const double x = std::strtod(text, &end);
@@ -227,6 +232,8 @@ int main(int argc, char* argv[])
       tolerance = number("--tolerance");
     else if (arg == "--max-sweeps")
       maximumSweeps = static_cast<int>(number("--max-sweeps"));
+    else if (arg == "--threads")
+      threads = static_cast<int>(number("--threads"));
     else if (arg == "--delta")
       delta = number("--delta");
     else if (arg == "--fixed-boundary")
@@ -263,9 +270,9 @@ int main(int argc, char* argv[])
     std::cerr << Usage;
     return 2;
   }
-  if (tolerance < 0 || maximumSweeps < 0)
+  if (tolerance < 0 || maximumSweeps < 0 || threads < 0)
   {
-    std::cerr << "hcsmooth: --tolerance and --max-sweeps must not be negative\n";
+    std::cerr << "hcsmooth: --tolerance, --max-sweeps and --threads must not be negative\n";
     return 2;
   }
   if (!output.empty() && !EndsWith(output, ".vtu"))
@@ -336,6 +343,7 @@ int main(int argc, char* argv[])
   smoother->SetSmoothSurfaces(surfaces);
   smoother->SetSmoothVolume(volume);
   smoother->SetReprojectInvalidParameters(reproject);
+  smoother->SetNumberOfThreads(threads);
   const auto start = std::chrono::steady_clock::now();
   const bool ok = smoother->Update(0, nullptr) != 0;
   const double seconds =
@@ -354,7 +362,8 @@ int main(int argc, char* argv[])
     vtkDataArray* converged = smoothed->GetFieldData()->GetArray("SmootherConverged");
     std::printf("sweeps: %lld, %s, %.2f s\n",
       history ? static_cast<long long>(history->GetNumberOfRows()) - 1 : -1LL,
-      converged && converged->GetComponent(0, 0) != 0 ? "converged" : "not converged", seconds);
+      converged && converged->GetComponent(0, 0) != 0 ? "converged" : "not converged",
+      seconds);
   }
 
   // ---- write ----

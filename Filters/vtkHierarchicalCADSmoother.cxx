@@ -283,6 +283,7 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   options.SmoothCurves = this->SmoothCurves;
   options.SmoothSurfaces = this->SmoothSurfaces;
   options.SmoothVolume = this->SmoothVolume;
+  options.Threads = this->NumberOfThreads;
   const hcs::HierarchicalSmoother smoother(model.get(), options);
   const hcs::SmootherResult result = smoother.Run(mesh,
     [this](double fraction)
@@ -395,4 +396,5 @@ void vtkHierarchicalCADSmoother::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SmoothSurfaces: " << this->SmoothSurfaces << "\n";
   os << indent << "SmoothVolume: " << this->SmoothVolume << "\n";
   os << indent << "ReprojectInvalidParameters: " << this->ReprojectInvalidParameters << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }

@@ -91,6 +91,14 @@ public:
   ///@}
 
   ///@{
+  /// Threads used by the smoother (0, the default: every core available). The result does not
+  /// depend on it: nodes are visited colour by colour (no two nodes of a colour share a cell) in
+  /// the same order for any count. Set it to 1 or 2 when several MPI ranks share a machine.
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
   /// What to do when a node's parameters do not evaluate to its position on its CAD entity:
   /// off (default) fails the request with a message naming the node; on recomputes the
   /// parameters by projecting the node on its entity.
@@ -116,6 +124,7 @@ protected:
   bool SmoothSurfaces = true;
   bool SmoothVolume = true;
   bool ReprojectInvalidParameters = false;
+  int NumberOfThreads = 0;
 
 private:
   vtkHierarchicalCADSmoother(const vtkHierarchicalCADSmoother&) = delete;

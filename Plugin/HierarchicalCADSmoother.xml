@@ -136,6 +136,15 @@
           off fails with a message naming the node, on recomputes them by projection.</Documentation>
       </IntVectorProperty>
 
+      <IntVectorProperty name="NumberOfThreads" label="Number Of Threads"
+                         command="SetNumberOfThreads" number_of_elements="1" default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="1024"/>
+        <Documentation>Threads used by the smoother; 0 uses every core. The result does not depend
+          on it (nodes are visited colour by colour, no two nodes of a colour sharing a cell).
+          Lower it when several server processes share a machine.</Documentation>
+      </IntVectorProperty>
+
       <PropertyGroup label="CAD Classification">
         <Property name="CADFileName"/>
         <Property name="CADEntityDimension"/>

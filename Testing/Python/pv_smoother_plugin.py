@@ -32,7 +32,7 @@ producer.GetClientSideObject().SetOutput(grid)
 smoother = simple.HierarchicalCADSmoother(Input=producer)
 for name in ("CADFileName", "CADEntityDimension", "CADEntityTag", "CADParametricCoordinates",
              "Tolerance", "MaximumSweeps", "AutomaticDelta", "Delta", "SmoothCurves",
-             "SmoothSurfaces", "SmoothVolume", "ReprojectInvalidParameters"):
+             "SmoothSurfaces", "SmoothVolume", "ReprojectInvalidParameters", "NumberOfThreads"):
     assert smoother.GetProperty(name) is not None, "missing property " + name
 
 # No CAD file: the request must fail with an error message, and the process must survive.

@@ -59,6 +59,7 @@ settings = {
     "SmoothSurfaceNodes": 1,
     "SmoothInteriorNodes": 1,
     "ReprojectInvalidParameters": 0,
+    "NumberOfThreads": 2,
 }
 check(sorted(settings) == sorted(set(smoother.ListProperties()) - {"Input"}),
       "the test sets every property: %s" % sorted(smoother.ListProperties()))
@@ -75,7 +76,7 @@ for line in str(algorithm).splitlines():
     printed.setdefault(key, value)
 expected = {"CADFileName": cad_file, "Tolerance": 1e-4, "MaximumSweeps": 300,
             "AutomaticDelta": 1, "Delta": 2e-3, "SmoothCurves": 1, "SmoothSurfaces": 1,
-            "SmoothVolume": 1, "ReprojectInvalidParameters": 0}
+            "SmoothVolume": 1, "ReprojectInvalidParameters": 0, "NumberOfThreads": 2}
 for key, value in expected.items():
     got = printed.get(key)
     same = got == value if isinstance(value, str) else got is not None and float(got) == value

@@ -432,3 +432,32 @@ TEST(HierarchicalCADSmootherBehaviour, AbortStopsEarlyWithAValidOutput)
   EXPECT_LT(history->GetNumberOfRows(), 1000);
   EXPECT_TRUE(warnings->Contains("aborted"));
 }
+
+TEST(HierarchicalCADSmootherBehaviour, ThreadCountDoesNotChangeTheResult)
+{
+  // Fig. 1 quads: curve nodes and face nodes evaluate the OpenCASCADE model, so with two
+  // threads each thread works on its own clone of the model; the nodes must come out
+  // bit-identical to the serial run.
+  auto input = ReadFig1();
+  SmootherRun serial;
+  Smooth(input, serial, [](vtkHierarchicalCADSmoother* s) { s->SetNumberOfThreads(1); });
+  SmootherRun parallel;
+  Smooth(input, parallel, [](vtkHierarchicalCADSmoother* s) { s->SetNumberOfThreads(2); });
+  ASSERT_TRUE(serial.Ok && parallel.Ok);
+  vtkDataArray* a = serial.Output->GetPointData()->GetArray("CADParametricCoordinates");
+  vtkDataArray* b = parallel.Output->GetPointData()->GetArray("CADParametricCoordinates");
+  long long different = 0;
+  for (vtkIdType p = 0; p < input->GetNumberOfPoints(); ++p)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      different += serial.Output->GetPoint(p)[k] != parallel.Output->GetPoint(p)[k];
+    }
+    for (int k = 0; k < 2; ++k)
+    {
+      different += a->GetComponent(p, k) != b->GetComponent(p, k);
+    }
+  }
+  EXPECT_EQ(different, 0);
+  EXPECT_EQ(serial.History->GetNumberOfRows(), parallel.History->GetNumberOfRows());
+}

@@ -106,7 +106,8 @@ TEST(HierarchicalCADSmootherInput, PrintSelfListsEveryOption)
          "SmoothCurves",
          "SmoothSurfaces",
          "SmoothVolume",
-         "ReprojectInvalidParameters" })
+         "ReprojectInvalidParameters",
+         "NumberOfThreads" })
   {
     EXPECT_NE(os.str().find(name), std::string::npos) << name;
   }
