@@ -219,6 +219,16 @@ int main(int argc, char* argv[])
       }
       return x;
     };
+    auto integer = [&](const char* name)
+    {
+      const double x = number(name);
+      if (x != std::floor(x) || x < 0 || x > 1e6)
+      {
+        std::cerr << "hcsmooth: " << name << " needs a whole number in [0, 1e6], got " << x << "\n";
+        std::exit(2);
+      }
+      return static_cast<int>(x);
+    };
     if (arg == "-h" || arg == "--help")
     {
       std::cout << Usage;
@@ -231,11 +241,18 @@ int main(int argc, char* argv[])
     else if (arg == "--tolerance")
       tolerance = number("--tolerance");
     else if (arg == "--max-sweeps")
-      maximumSweeps = static_cast<int>(number("--max-sweeps"));
+      maximumSweeps = integer("--max-sweeps");
     else if (arg == "--threads")
-      threads = static_cast<int>(number("--threads"));
+      threads = integer("--threads");
     else if (arg == "--delta")
+    {
       delta = number("--delta");
+      if (delta < 0)
+      {
+        std::cerr << "hcsmooth: --delta must not be negative\n";
+        return 2;
+      }
+    }
     else if (arg == "--fixed-boundary")
       curves = surfaces = false;
     else if (arg == "--no-curves")
@@ -270,9 +287,9 @@ int main(int argc, char* argv[])
     std::cerr << Usage;
     return 2;
   }
-  if (tolerance < 0 || maximumSweeps < 0 || threads < 0)
+  if (!(tolerance > 0 && tolerance <= 1))
   {
-    std::cerr << "hcsmooth: --tolerance, --max-sweeps and --threads must not be negative\n";
+    std::cerr << "hcsmooth: --tolerance must be in (0, 1]\n";
     return 2;
   }
   if (!output.empty() && !EndsWith(output, ".vtu"))
@@ -289,7 +306,12 @@ int main(int argc, char* argv[])
     vtkNew<vtkGmshCADMeshReader> reader;
     reader->AddObserver(vtkCommand::ErrorEvent, readErrors);
     reader->SetFileName(input.c_str());
-    reader->SetCADFileName(cad.c_str());
+    // The reader validates the classification strictly (and projects missing parameters); with
+    // --reproject the smoother must see bad parameters to recompute them, so it validates alone.
+    if (!reproject)
+    {
+      reader->SetCADFileName(cad.c_str());
+    }
     reader->Update();
     mesh = reader->GetOutput();
   }

@@ -50,6 +50,16 @@ GridCells ExtractCells(vtkUnstructuredGrid* grid, int dimension)
       ++cells.Unsupported[vtkType];
       continue;
     }
+    bool idsValid = true;
+    for (vtkIdType i = 0; i < ids->GetNumberOfIds(); ++i)
+    {
+      idsValid = idsValid && ids->GetId(i) >= 0 && ids->GetId(i) < grid->GetNumberOfPoints();
+    }
+    if (!idsValid)
+    {
+      ++cells.InvalidPointIds;
+      continue;
+    }
     for (vtkIdType i = 0; i < ids->GetNumberOfIds(); ++i)
     {
       cells.Connectivity.push_back(static_cast<long long>(ids->GetId(i)));

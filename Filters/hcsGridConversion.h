@@ -28,6 +28,8 @@ struct GridCells
   std::map<int, long long> Unsupported;
   /// Cells left out because their dimension was not the requested one.
   long long OtherDimension = 0;
+  /// Cells left out because they reference a point id outside the grid (a corrupt file).
+  long long InvalidPointIds = 0;
 };
 
 /// Gathers the linear triangles, quads, tetrahedra, hexahedra, wedges and pyramids of `grid`.

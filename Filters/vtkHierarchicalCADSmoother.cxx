@@ -185,6 +185,12 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
                      "hexahedra, wedges and pyramids (3D).");
     return 0;
   }
+  if (cells.InvalidPointIds > 0)
+  {
+    vtkErrorMacro(<< cells.InvalidPointIds << " cells reference point ids outside the grid's "
+                  << numberOfPoints << " points: the input is corrupt.");
+    return 0;
+  }
   mesh.Dimension = dimension;
   mesh.Points = hcs::PointsAsDoubles(input->GetPoints());
   mesh.CellTypes = std::move(cells.Types);

@@ -164,6 +164,12 @@ int vtkMeshDistortionQuality::RequestData(vtkInformation*,
     vtkWarningMacro(
       "Cells of unsupported type get NaN quality: " << hcs::DescribeUnsupportedCells(cells) << ".");
   }
+  if (cells.InvalidPointIds > 0)
+  {
+    vtkWarningMacro(<< cells.InvalidPointIds
+                    << " cells reference point ids outside the grid (a corrupt input): they get "
+                       "NaN quality.");
+  }
   const std::vector<double> points =
     input->GetPoints() ? hcs::PointsAsDoubles(input->GetPoints()) : std::vector<double>();
 

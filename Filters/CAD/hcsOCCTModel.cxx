@@ -536,7 +536,17 @@ void OCCTModel::CurveD2(int tag, double t, double p[3], double d1[3], double d2[
   }
   gp_Pnt point;
   gp_Vec v1, v2;
-  e->Curve.D2(t, point, v1, v2);
+  try
+  {
+    e->Curve.D2(t, point, v1, v2);
+  }
+  catch (const Standard_Failure&)
+  {
+    // An evaluation OCCT refuses (a singular offset curve, a parameter far outside a B-spline):
+    // NaN makes the smoother reject the trial instead of an exception unwinding through it.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    point.SetCoord(nan, nan, nan);
+  }
   Store(point, p);
   StoreFinite(v1, d1);
   StoreFinite(v2, d2);
@@ -579,7 +589,16 @@ void OCCTModel::SurfaceD2(int tag,
   }
   gp_Pnt point;
   gp_Vec vu, vv, vuu, vvv, vuv;
-  f->Surface.D2(u, v, point, vu, vv, vuu, vvv, vuv);
+  try
+  {
+    f->Surface.D2(u, v, point, vu, vv, vuu, vvv, vuv);
+  }
+  catch (const Standard_Failure&)
+  {
+    // As in CurveD2: a NaN point is a rejected trial, not an exception through the smoother.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    point.SetCoord(nan, nan, nan);
+  }
   Store(point, p);
   StoreFinite(vu, du);
   StoreFinite(vv, dv);

@@ -7,6 +7,18 @@
 namespace hcs
 {
 
+void CurveBrackets::AddOnce(std::vector<Neighbour>& list, const Neighbour& neighbour)
+{
+  const bool known = std::any_of(list.begin(),
+    list.end(),
+    [&](const Neighbour& other)
+    { return other.Node == neighbour.Node && other.Parameter == neighbour.Parameter; });
+  if (!known)
+  {
+    list.push_back(neighbour);
+  }
+}
+
 CurveBrackets CurveBrackets::Build(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const GeometryModel& geometry,
@@ -15,7 +27,10 @@ CurveBrackets CurveBrackets::Build(const SmoothingMesh& mesh,
   CurveBrackets brackets;
   const long long count = mesh.NumberOfNodes();
   std::vector<std::vector<Neighbour>> lists(static_cast<std::size_t>(count));
-  const double tolerance = 1e-6 * geometry.ModelSize();
+  // Generous: a vertex of an imported model may lie its (OCCT) tolerance away from the curve's
+  // end, far more than 1e-6 of the model size; a vertex joined to the node by a mesh edge and
+  // this close to an end is that end.
+  const double tolerance = 1e-4 * geometry.ModelSize();
   for (const long long n : nodes)
   {
     const auto i = static_cast<std::size_t>(n);
@@ -48,9 +63,9 @@ CurveBrackets CurveBrackets::Build(const SmoothingMesh& mesh,
         }
         else if (mesh.NodeDimension[j] == 0)
         {
-          // A vertex is a neighbour along the curve only if it is an end of the edge.
+          // A vertex is a neighbour along the curve only at an end of the edge; the vertex of a
+          // closed edge is at both ends, and counts once per end.
           const double* x = mesh.Points.data() + 3 * m;
-          bool end = false;
           for (const double t : { range.Min, range.Max })
           {
             double p[3];
@@ -58,27 +73,16 @@ CurveBrackets CurveBrackets::Build(const SmoothingMesh& mesh,
             if (std::hypot(p[0] - x[0], p[1] - x[1], p[2] - x[2]) <= tolerance)
             {
               neighbour.Parameter = t;
-              end = true;
-              break;
+              AddOnce(list, neighbour);
             }
           }
-          if (!end)
-          {
-            continue;
-          }
+          continue;
         }
         else
         {
           continue;
         }
-        const bool known = std::any_of(list.begin(),
-          list.end(),
-          [&](const Neighbour& other)
-          { return other.Node == neighbour.Node && other.Parameter == neighbour.Parameter; });
-        if (!known)
-        {
-          list.push_back(neighbour);
-        }
+        AddOnce(list, neighbour);
       }
     }
   }
@@ -126,13 +130,24 @@ ParameterRange CurveBrackets::Bracket(long long n,
       below = std::max(below, t + d);
     }
   }
+  const long long neighbours = Offsets_[i + 1] - Offsets_[i];
+  if (!std::isfinite(below) && !std::isfinite(above))
+  {
+    return edge; // no neighbour known at all
+  }
   if (!std::isfinite(below) || !std::isfinite(above))
   {
-    return edge;
+    // Neighbours on one side only. With two or more, the node was carried past its neighbour
+    // (a swapped input): leave it free to travel back. With a single one, the other side's
+    // neighbour was not recognised: the edge's end bounds that side.
+    if (neighbours >= 2 || periodic)
+    {
+      return edge;
+    }
   }
   ParameterRange range;
-  range.Min = below + margin * (t - below);
-  range.Max = above - margin * (above - t);
+  range.Min = std::isfinite(below) ? below + margin * (t - below) : edge.Min;
+  range.Max = std::isfinite(above) ? above - margin * (above - t) : edge.Max;
   if (!periodic)
   {
     range.Min = std::max(range.Min, edge.Min);

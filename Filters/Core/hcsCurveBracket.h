@@ -22,15 +22,16 @@ class CurveBrackets
 public:
   /// For every curve node (dimension 1) of `nodes`: the nodes joined to it by a cell edge that
   /// lie on the same curve, and the CAD vertices joined to it that are an end of its edge (their
-  /// parameter: the end of the range they coincide with, within 1e-6 of the model size).
+  /// parameter: each end of the range they coincide with, within 1e-4 of the model size).
   static CurveBrackets Build(const SmoothingMesh& mesh,
     const SmoothingTopology& topology,
     const GeometryModel& geometry,
     const std::vector<long long>& nodes);
 
   /// The range node n may move in from parameter t: the edge's range narrowed to lie strictly
-  /// inside (by `margin` of each gap) the nearest neighbour parameters below and above t, or
-  /// the edge's range itself when t is not between two neighbours. For a periodic edge the
+  /// inside (by `margin` of each gap) the nearest neighbour parameters below and above t. With
+  /// a single known neighbour, the edge's end bounds the other side. With two or more all on
+  /// one side (a swapped input), or none, the edge's range itself. For a periodic edge the
   /// result is an unwrapped, non-periodic interval around t (wrap the solution back).
   ParameterRange Bracket(long long n,
     double t,
@@ -44,6 +45,7 @@ private:
     long long Node = -1;    ///< curve node, or -1 for a CAD vertex with a fixed parameter
     double Parameter = 0.0; ///< the vertex's parameter on the edge (when Node == -1)
   };
+  static void AddOnce(std::vector<Neighbour>& list, const Neighbour& neighbour);
   std::vector<long long> Offsets_; ///< per mesh node, into Neighbours_ (empty ranges if none)
   std::vector<Neighbour> Neighbours_;
 };

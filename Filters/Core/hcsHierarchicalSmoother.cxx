@@ -375,7 +375,9 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     coordinates = planeCoordinates.data();
   }
   LocalObjective objective(mesh, topology, coordinates, planar ? &frame : nullptr);
-  ThreadArena arena(Options_.Threads > 0 ? Options_.Threads : DefaultThreadCount());
+  // More threads than cores would only oversubscribe (and make TBB complain).
+  ThreadArena arena(
+    Options_.Threads > 0 ? std::min(Options_.Threads, DefaultThreadCount()) : DefaultThreadCount());
 
   auto chooseDelta = [this](const MeshState& state)
   {
@@ -596,7 +598,11 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
           {
             displacements[static_cast<std::size_t>(v)] = solve(batch[static_cast<std::size_t>(v)],
               stages[k],
-              geometries[static_cast<std::size_t>(thread)]);
+              // Per-thread clones exist only when the geometry stages run in parallel; the
+              // other stages (volume nodes) never touch the model.
+              static_cast<std::size_t>(thread) < geometries.size()
+                ? geometries[static_cast<std::size_t>(thread)]
+                : Geometry_);
           }
         };
         if (parallel)
@@ -647,7 +653,8 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     {
       const double done = std::log(firstDisplacement / maximumDisplacement) /
                           std::log(firstDisplacement / Options_.Tolerance);
-      expectedSweeps = std::clamp(sweep / done, sweep + 1.0, static_cast<double>(sweeps));
+      const double last = static_cast<double>(sweeps);
+      expectedSweeps = std::clamp(sweep / done, std::min(sweep + 1.0, last), last);
     }
   }
   if (sweeps == 0)

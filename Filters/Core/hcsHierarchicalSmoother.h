@@ -1,7 +1,7 @@
 // Algorithm 1 of the paper: a block non-linear Gauss-Seidel minimisation of the mesh distortion
 // objective, one node at a time, in the hierarchical order curve nodes, surface nodes, interior
-// nodes, repeated until the nodes stop moving. Interior nodes of a volume mesh are visited colour
-// by colour (graph colouring: no two nodes of a colour share a cell), each colour in parallel.
+// nodes, repeated until the nodes stop moving. Within each stage the nodes are visited colour by
+// colour (graph colouring: no two nodes of a colour share a cell), each colour in parallel.
 //
 // Why hierarchical: a curve node's position constrains the faces and cells around it, and a
 // face node constrains the cells; improving the lower-dimensional entities first lets the
@@ -39,11 +39,11 @@ struct SmootherOptions
   bool SmoothVolume = true;
   /// Newton iterations per node visit: the sweep iterates, so a visit needs only a decrease.
   int NewtonIterationsPerVisit = 4;
-  /// Threads for the interior-node stage and the per-sweep mesh evaluation; 0: every core
-  /// available (TBB's default). The result does not depend on it: interior nodes are visited
-  /// colour by colour (no two nodes of a colour share a cell), in the same order for any count.
-  /// Curve and surface nodes are visited on the calling thread (the CAD model is not
-  /// thread-safe).
+  /// Threads for the node visits and the per-sweep mesh evaluation; 0: every core available
+  /// (TBB's default). The result does not depend on it: nodes are visited colour by colour (no
+  /// two nodes of a colour share a cell), in the same order for any count. Curve and surface
+  /// nodes use one GeometryModel::CloneForThread() per thread; if the model gives none, those
+  /// stages run on the calling thread.
   int Threads = 0;
 };
 
@@ -76,9 +76,10 @@ public:
   /// on curves/surfaces (2D interior nodes then move in the mesh plane). Not owned.
   HierarchicalSmoother(const GeometryModel* geometry, SmootherOptions options);
 
-  /// Smooths mesh.Points and mesh.NodeParameters in place. `progress(fraction)` is called at
-  /// least once per ~1000 node visits with a fraction in [0, 1]; returning false aborts after the
-  /// current node visit (the mesh stays valid: every node is either fully updated or untouched).
+  /// Smooths mesh.Points and mesh.NodeParameters in place. `progress(fraction)` is called on
+  /// the calling thread after each colour of nodes once 256 visits have passed since the last
+  /// call, with a non-decreasing fraction in [0, 1]; returning false aborts after the current
+  /// colour (the mesh stays valid: every node is either fully updated or untouched).
   /// Nodes of dimension 0 and frozen nodes are never written.
   SmootherResult Run(SmoothingMesh& mesh, const std::function<bool(double)>& progress = {}) const;
 

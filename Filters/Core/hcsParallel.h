@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <cassert>
 #include <cstddef>
 
 namespace hcs
@@ -51,8 +52,11 @@ public:
         tbb::parallel_for(tbb::blocked_range<std::ptrdiff_t>(0, n, grain),
           [&](const tbb::blocked_range<std::ptrdiff_t>& r)
           {
+            // Inside this arena TBB numbers its threads 0 .. max_concurrency - 1; callers index
+            // per-thread resources with it, so anything else would be a data race.
             const int slot = tbb::this_task_arena::current_thread_index();
-            body(r.begin(), r.end(), slot >= 0 && slot < Threads_ ? slot : 0);
+            assert(slot >= 0 && slot < Threads_);
+            body(r.begin(), r.end(), slot);
           });
       });
   }

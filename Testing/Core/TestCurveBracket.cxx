@@ -1,7 +1,8 @@
 // CurveBrackets: a curve node may move only strictly between its neighbours along the curve (the
 // next curve nodes, or the CAD vertex at the edge's end), on the unit-square quad mesh whose
 // bottom edge y = 0 carries nodes at t = i / n; a node whose neighbours are both on one side (a
-// swapped input) is left free in the whole edge range; a periodic edge brackets across its seam.
+// swapped input) is left free in the whole edge range, a node with a single known neighbour is
+// bounded by it and the edge's end; a periodic edge brackets across its seam.
 #include "TestHierarchicalSmootherGeometry.h"
 
 #include "hcsCurveBracket.h"
@@ -49,6 +50,18 @@ TEST(CurveBracket, NodesStayBetweenTheirNeighbours)
   r = brackets.Bracket(BottomNode(1), t[2 * BottomNode(1)], t, edge);
   EXPECT_NEAR(r.Min, 0.0 + 0.01 * 0.25, 1e-15);
   EXPECT_NEAR(r.Max, 0.5 - 0.01 * 0.25, 1e-15);
+
+  // A CAD vertex that is not recognised as the edge's end (here: moved off it) leaves node 1
+  // with one neighbour: it is bounded by node 2 above and by the edge's end below.
+  {
+    hcs::SmoothingMesh moved = mesh;
+    moved.Points[3 * BottomNode(0) + 1] += 0.01;
+    const hcs::CurveBrackets oneSided =
+      hcs::CurveBrackets::Build(moved, topology, model, curveNodes);
+    r = oneSided.Bracket(BottomNode(1), 0.25, moved.NodeParameters.data(), edge);
+    EXPECT_EQ(r.Min, edge.Min);
+    EXPECT_NEAR(r.Max, 0.5 - 0.01 * 0.25, 1e-15);
+  }
 
   // Swap nodes 1 and 2 along the curve: node 2 now sits at t = 0.25 with both neighbours
   // (1 at 0.5, 3 at 0.75) above it, so it is free to travel back across node 1.

@@ -76,7 +76,11 @@ check(result.returncode == 0 and "inverted elem." in result.stdout, "--dry-run")
 # Bad command lines: exit 2 with usage or a message.
 for args in ([], [mesh, "--cad", step], [mesh, "--cad", step, "-o", "x.vtk"],
              [mesh, "--cad", step, "-o", output, "--tolerance", "abc"],
-             [mesh, "--cad", step, "-o", output, "--bogus"]):
+             [mesh, "--cad", step, "-o", output, "--bogus"],
+             [mesh, "--cad", step, "-o", output, "--tolerance", "0"],
+             [mesh, "--cad", step, "-o", output, "--max-sweeps", "2.5"],
+             [mesh, "--cad", step, "-o", output, "--threads", "-1"],
+             [mesh, "--cad", step, "-o", output, "--delta", "-1"]):
     result = run(*args)
     check(result.returncode == 2 and result.stderr, "exit 2 for %s" % args)
 
@@ -88,6 +92,30 @@ for args in ([os.path.join(data, "no_such.msh"), "--cad", step, "-o", missing_ou
     check(result.returncode == 1 and result.stderr, "exit 1 for %s: %d" % (args,
                                                                           result.returncode))
     check(not os.path.exists(missing_output), "no output after a failure")
+
+# A curve node whose stored parameter is wrong: a failure that names the mismatch, or, with
+# --reproject, a warning and a result (the reader must not reject it before the smoother can).
+bad_mesh = os.path.join(out_dir, "cli_fig1_bad_parameter.msh")
+import gmsh  # noqa: E402
+gmsh.initialize()
+gmsh.option.setNumber("General.Terminal", 0)
+gmsh.open(mesh)
+for dim, tag in gmsh.model.getEntities(1):
+    nodes, coords, params = gmsh.model.mesh.getNodes(dim, tag, includeBoundary=False,
+                                                     returnParametricCoord=True)
+    if len(nodes):
+        gmsh.model.mesh.setNode(nodes[0], list(coords[:3]), [params[0] + 0.05])
+        break
+gmsh.option.setNumber("Mesh.SaveParametric", 1)
+gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+gmsh.write(bad_mesh)
+gmsh.finalize()
+result = run(bad_mesh, "--cad", step, "-o", missing_output)
+check(result.returncode == 1 and "do not match" in result.stderr,
+      "a wrong parameter fails: %d %s" % (result.returncode, result.stderr[-300:]))
+result = run(bad_mesh, "--cad", step, "-o", output, "--reproject", "--max-sweeps", "2")
+check(result.returncode == 0 and "recomputed by projection" in result.stderr,
+      "--reproject repairs it: %d %s" % (result.returncode, result.stderr[-300:]))
 
 if failures:
     sys.exit(1)
