@@ -9,6 +9,7 @@
 #include "vtkMeshDistortionQuality.h"
 
 #include <vtkCellData.h>
+#include <vtkCellTypes.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDelimitedTextWriter.h>
@@ -16,6 +17,7 @@
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 #include <vtkTable.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
@@ -334,8 +336,18 @@ int main(int argc, char* argv[])
     return 1;
   }
 
+  // The table describes the cells that are smoothed: those of the highest dimension.
+  int dimension = 0;
+  if (vtkUnsignedCharArray* types = mesh->GetDistinctCellTypesArray())
+  {
+    for (vtkIdType i = 0; i < types->GetNumberOfTuples(); ++i)
+    {
+      dimension = std::max(dimension, vtkCellTypes::GetDimension(types->GetValue(i)));
+    }
+  }
   vtkNew<vtkMeshDistortionQuality> inputQuality;
   inputQuality->SetInputData(mesh);
+  inputQuality->SetCellDimension(dimension >= 2 ? dimension : 0);
   inputQuality->Update();
   const Statistics before = Summarize(inputQuality->GetOutput());
   if (dryRun)

@@ -332,6 +332,7 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
 
   vtkNew<vtkMeshDistortionQuality> quality;
   quality->SetInputData(smoothed);
+  quality->SetCellDimension(dimension); // carried-along boundary faces are not smoothed cells
   quality->Update();
   output->ShallowCopy(quality->GetOutput());
 

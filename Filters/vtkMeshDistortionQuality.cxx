@@ -127,6 +127,7 @@ void vtkMeshDistortionQuality::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Delta: " << this->Delta << "\n";
+  os << indent << "CellDimension: " << this->CellDimension << "\n";
 }
 
 int vtkMeshDistortionQuality::FillOutputPortInformation(int port, vtkInformation* info)
@@ -158,7 +159,8 @@ int vtkMeshDistortionQuality::RequestData(vtkInformation*,
   output->ShallowCopy(input);
   const vtkIdType numberOfCells = input->GetNumberOfCells();
 
-  const hcs::GridCells cells = hcs::ExtractCells(input);
+  const hcs::GridCells cells =
+    hcs::ExtractCells(input, this->CellDimension == 1 ? 0 : this->CellDimension);
   if (!cells.Unsupported.empty())
   {
     vtkWarningMacro(

@@ -39,6 +39,15 @@ public:
   vtkGetMacro(Delta, double);
   ///@}
 
+  ///@{
+  /// Which cells are measured: 0 (default) every supported cell; 2 or 3 only the cells of that
+  /// dimension (the others get NaN, no warning, and stay out of the statistics). The smoother
+  /// sets it to the dimension it smooths, so that boundary faces carried along with a volume
+  /// mesh do not enter the Table-1 statistics.
+  vtkSetClampMacro(CellDimension, int, 0, 3);
+  vtkGetMacro(CellDimension, int);
+  ///@}
+
 protected:
   vtkMeshDistortionQuality();
   ~vtkMeshDistortionQuality() override;
@@ -47,6 +56,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   double Delta = 0.0;
+  int CellDimension = 0;
 
 private:
   vtkMeshDistortionQuality(const vtkMeshDistortionQuality&) = delete;

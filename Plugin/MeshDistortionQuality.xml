@@ -38,6 +38,18 @@
           Quality stays 0 for inverted cells either way.</Documentation>
       </DoubleVectorProperty>
 
+      <IntVectorProperty name="CellDimension" label="Cell Dimension" command="SetCellDimension"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="All cells"/>
+          <Entry value="2" text="2D cells only"/>
+          <Entry value="3" text="3D cells only"/>
+        </EnumerationDomain>
+        <Documentation>Which cells are measured. With 2D or 3D only, the other cells get NaN and
+          stay out of the statistics (for example the boundary faces exported with a volume
+          mesh).</Documentation>
+      </IntVectorProperty>
+
       <OutputPort name="Mesh" index="0"/>
       <OutputPort name="Statistics" index="1"/>
       <Hints>

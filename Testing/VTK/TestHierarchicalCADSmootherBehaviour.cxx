@@ -10,6 +10,7 @@
 #include <vtkFieldData.h>
 #include <vtkGmshCADMeshReader.h>
 #include <vtkHierarchicalCADSmoother.h>
+#include <vtkIdList.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -22,6 +23,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -460,4 +462,36 @@ TEST(HierarchicalCADSmootherBehaviour, ThreadCountDoesNotChangeTheResult)
   }
   EXPECT_EQ(different, 0);
   EXPECT_EQ(serial.History->GetNumberOfRows(), parallel.History->GetNumberOfRows());
+}
+
+TEST(HierarchicalCADSmootherBehaviour, CarriedAlongBoundaryFacesStayOutOfTheStatistics)
+{
+  // A tet mesh exported with one of its boundary triangles: the triangle follows its nodes but
+  // is not a smoothed cell, so it gets NaN quality and the Table-1 statistics count tets only.
+  vtkNew<vtkGmshCADMeshReader> reader;
+  reader->SetFileName((Data + "/tiny_box_tet.msh").c_str());
+  reader->SetCADFileName((Data + "/tiny_box.step").c_str());
+  reader->Update();
+  auto input = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  input->DeepCopy(reader->GetOutput());
+  const vtkIdType tets = input->GetNumberOfCells();
+  ASSERT_GT(tets, 0);
+  vtkNew<vtkIdList> face;
+  input->GetCellPoints(0, face);
+  vtkIdType triangle[3] = { face->GetId(0), face->GetId(1), face->GetId(2) };
+  const vtkIdType extra = input->InsertNextCell(VTK_TRIANGLE, 3, triangle);
+
+  vtkNew<vtkHierarchicalCADSmoother> smoother;
+  smoother->SetInputData(input);
+  smoother->SetCADFileName((Data + "/tiny_box.step").c_str());
+  ASSERT_TRUE(smoother->Update(0, nullptr));
+  vtkUnstructuredGrid* out = smoother->GetOutput();
+  ASSERT_EQ(out->GetNumberOfCells(), tets + 1);
+  EXPECT_EQ(out->GetCellType(extra), VTK_TRIANGLE);
+  EXPECT_TRUE(std::isnan(out->GetCellData()->GetArray("Quality")->GetTuple1(extra)));
+  EXPECT_FALSE(std::isnan(out->GetCellData()->GetArray("Quality")->GetTuple1(0)));
+  vtkDataArray* all = out->GetFieldData()->GetArray("AllCellsQualityStatistics");
+  ASSERT_NE(all, nullptr);
+  EXPECT_EQ(all->GetComponent(0, 0), static_cast<double>(tets));
+  EXPECT_EQ(out->GetFieldData()->GetArray("TriangleQualityStatistics"), nullptr);
 }
