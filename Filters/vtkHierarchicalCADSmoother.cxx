@@ -25,6 +25,7 @@
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -94,6 +95,37 @@ int vtkHierarchicalCADSmoother::FillOutputPortInformation(int port, vtkInformati
 }
 
 //------------------------------------------------------------------------------------------------
+vtkDataArray* vtkHierarchicalCADSmoother::ClassificationArray(int index,
+  const char* conventionalName,
+  vtkInformationVector** inputVector)
+{
+  if (vtkDataArray* selected = this->GetInputArrayToProcess(index, inputVector))
+  {
+    return selected;
+  }
+  // The selected array is not in the input. ParaView leaves a meaningless selection ("", or the
+  // digit of its default) when the filter was created before its input had run (pvpython:
+  // HierarchicalCADSmoother(Input=reader) before reader.UpdatePipeline()): then the
+  // conventional array is what was meant. A real name that is missing gets a warning.
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+  vtkDataArray* conventional = input ? input->GetPointData()->GetArray(conventionalName) : nullptr;
+  vtkInformation* info = this->GetInputArrayInformation(index);
+  const char* selected = info && info->Has(vtkDataObject::FIELD_NAME())
+                           ? info->Get(vtkDataObject::FIELD_NAME())
+                           : nullptr;
+  const std::string name = selected ? selected : "";
+  const bool meaningless =
+    name.empty() ||
+    std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (conventional && !meaningless)
+  {
+    vtkWarningMacro("The selected point array '" << name << "' is not in the input; using '"
+                                                 << conventionalName << "'.");
+  }
+  return conventional;
+}
+
+//------------------------------------------------------------------------------------------------
 int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
@@ -123,9 +155,10 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
 
   // ---- classification arrays ------------------------------------------------------------------
   const vtkIdType numberOfPoints = input->GetNumberOfPoints();
-  vtkDataArray* dimensionArray = this->GetInputArrayToProcess(0, inputVector);
-  vtkDataArray* tagArray = this->GetInputArrayToProcess(1, inputVector);
-  vtkDataArray* parameterArray = this->GetInputArrayToProcess(2, inputVector);
+  vtkDataArray* dimensionArray = this->ClassificationArray(0, "CADEntityDimension", inputVector);
+  vtkDataArray* tagArray = this->ClassificationArray(1, "CADEntityTag", inputVector);
+  vtkDataArray* parameterArray =
+    this->ClassificationArray(2, "CADParametricCoordinates", inputVector);
   if (!dimensionArray || !tagArray)
   {
     vtkErrorMacro("The input has no point array "

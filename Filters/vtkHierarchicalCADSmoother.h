@@ -36,6 +36,8 @@
 #include "hcsFiltersModule.h" // for export macro
 #include "vtkUnstructuredGridAlgorithm.h"
 
+class vtkDataArray;
+
 class HCSFILTERS_EXPORT vtkHierarchicalCADSmoother : public vtkUnstructuredGridAlgorithm
 {
 public:
@@ -114,6 +116,12 @@ protected:
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  /// Input array `index`, or the point array `conventionalName` when the selection names no
+  /// array of the input (see the .cxx for why).
+  vtkDataArray* ClassificationArray(int index,
+    const char* conventionalName,
+    vtkInformationVector** inputVector);
 
   char* CADFileName = nullptr;
   double Tolerance = 1e-2;

@@ -495,3 +495,36 @@ TEST(HierarchicalCADSmootherBehaviour, CarriedAlongBoundaryFacesStayOutOfTheStat
   EXPECT_EQ(all->GetComponent(0, 0), static_cast<double>(tets));
   EXPECT_EQ(out->GetFieldData()->GetArray("TriangleQualityStatistics"), nullptr);
 }
+
+TEST(HierarchicalCADSmootherBehaviour, MissingSelectedArrayFallsBackToTheConventionalName)
+{
+  auto input = ReadFig1();
+  {
+    // A real name that is not in the input: the conventional array, with a warning naming both.
+    SmootherRun run;
+    Smooth(input,
+      run,
+      [](vtkHierarchicalCADSmoother* s)
+      {
+        s->SetInputArrayToProcess(
+          0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "NoSuchDimensionArray");
+        s->SetMaximumSweeps(2);
+      });
+    EXPECT_TRUE(run.Ok);
+    EXPECT_TRUE(run.Warnings->Contains("NoSuchDimensionArray"));
+    EXPECT_TRUE(run.Warnings->Contains("using 'CADEntityDimension'"));
+  }
+  {
+    // An empty selection (what ParaView leaves before the input ran): silently conventional.
+    SmootherRun run;
+    Smooth(input,
+      run,
+      [](vtkHierarchicalCADSmoother* s)
+      {
+        s->SetInputArrayToProcess(1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "");
+        s->SetMaximumSweeps(2);
+      });
+    EXPECT_TRUE(run.Ok);
+    EXPECT_TRUE(run.Warnings->Messages.empty() || !run.Warnings->Contains("is not in the input"));
+  }
+}
