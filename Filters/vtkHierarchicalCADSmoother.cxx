@@ -152,6 +152,13 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
     return 0;
   }
   this->UpdateProgress(0.0);
+  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
+  {
+    // An empty piece of a distributed mesh (or an empty mesh): nothing to smooth, no error.
+    output->ShallowCopy(input);
+    this->UpdateProgress(1.0);
+    return 1;
+  }
 
   // ---- classification arrays ------------------------------------------------------------------
   const vtkIdType numberOfPoints = input->GetNumberOfPoints();

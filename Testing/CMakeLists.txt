@@ -77,4 +77,17 @@ foreach(script IN LISTS py_tests)
     ENVIRONMENT "${hcs_py_env};PYTHONPATH=${hcs_pythonpath}" LABELS Python)
 endforeach()
 
+# Python/mpi_*.py: pvbatch --symmetric on 2 MPI processes (OpenMPI; root allowed for CI boxes).
+find_program(HCS_PVBATCH pvbatch HINTS ${ParaView_PREFIX_PATH}/bin)
+file(GLOB mpi_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_*.py")
+if(HCS_PVBATCH AND MPIEXEC_EXECUTABLE)
+  foreach(script IN LISTS mpi_tests)
+    get_filename_component(name "${script}" NAME_WE)
+    add_test(NAME Python.${name} COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
+      -np 2 ${HCS_PVBATCH} --symmetric --force-offscreen-rendering "${script}")
+    set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT "${hcs_py_env}" LABELS Python
+      TIMEOUT 300)
+  endforeach()
+endif()
+
 add_subdirectory(External)
