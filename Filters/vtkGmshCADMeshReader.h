@@ -30,6 +30,9 @@
  * projection on the CAD model (with a warning); without a CAD model they stay (0,0) with a
  * warning.
  *
+ * In a distributed pipeline (pvbatch / pvserver under MPI) piece 0 holds the whole mesh and the
+ * other pieces are empty.
+ *
  * Errors (missing or unreadable file, a file gmsh cannot read as a mesh, no elements, unsupported
  * element types, CAD problems) are reported with vtkErrorMacro and fail the request; they never
  * abort the process. Gmsh is a process-wide singleton: it is initialized once, reads are
