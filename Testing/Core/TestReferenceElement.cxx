@@ -240,6 +240,19 @@ TEST(Quadrature, RulesIntegratePolynomialsOfTheirDegree)
       }
       EXPECT_NEAR(sum, exact, 1e-15) << ElementTypeName(type) << " monomial " << mask;
     }
+    // Every corner of the unit square / cube is a point of the rule.
+    int corners = 0;
+    for (int q = 0; q < rule.NumberOfPoints(); ++q)
+    {
+      bool corner = true;
+      for (int d = 0; d < dim; ++d)
+      {
+        const double x = rule.Points[dim * q + d];
+        corner = corner && (x == 0.0 || x == 1.0);
+      }
+      corners += corner ? 1 : 0;
+    }
+    EXPECT_EQ(corners, 1 << dim) << ElementTypeName(type);
   }
   // Wedge: over the unit triangle x [0, 1], int 1 = 1/2, int r = 1/6, int r t = 1/12,
   // int (r + s) t = 1/6, and every corner is a point of the rule.

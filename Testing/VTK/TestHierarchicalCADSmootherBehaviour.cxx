@@ -528,3 +528,18 @@ TEST(HierarchicalCADSmootherBehaviour, MissingSelectedArrayFallsBackToTheConvent
     EXPECT_TRUE(run.Warnings->Messages.empty() || !run.Warnings->Contains("is not in the input"));
   }
 }
+
+TEST(HierarchicalCADSmootherBehaviour, CellsWithPointIdsOutsideTheGridAreAnError)
+{
+  // A corrupt file: a quad naming a point the grid does not have. Rejected before anything is
+  // indexed with it.
+  auto input = ReadFig1();
+  const vtkIdType n = input->GetNumberOfPoints();
+  vtkIdType ids[4] = { 0, 1, 2, n + 1000 };
+  input->InsertNextCell(VTK_QUAD, 4, ids);
+  SmootherRun run;
+  Smooth(input, run);
+  EXPECT_FALSE(run.Ok);
+  EXPECT_TRUE(run.Errors->Contains("point ids outside"))
+    << (run.Errors->Messages.empty() ? "" : run.Errors->Messages.front());
+}
