@@ -1,7 +1,5 @@
 #include "vtkGmshCADMeshReader.h"
 
-#include "vtkStreamingDemandDrivenPipeline.h"
-
 #include "hcsNodeClassification.h"
 #include "hcsOCCTModel.h"
 
@@ -530,16 +528,6 @@ int vtkGmshCADMeshReader::RequestData(vtkInformation*,
   {
     vtkErrorMacro("No FileName set.");
     return 0;
-  }
-  // In a distributed pipeline (pvbatch / pvserver under MPI) the whole mesh is piece 0; the
-  // other pieces are empty (Redistribute DataSet can then partition it). Without this every
-  // process would read, and smooth, the whole mesh.
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  if (outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) &&
-      outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()) > 0)
-  {
-    output->Initialize();
-    return 1;
   }
   if (!FileReadable(this->FileName))
   {

@@ -31,7 +31,8 @@
  * warning.
  *
  * In a distributed pipeline (pvbatch / pvserver under MPI) piece 0 holds the whole mesh and the
- * other pieces are empty.
+ * other pieces are empty: the reader does not declare CAN_HANDLE_PIECE_REQUEST, so the
+ * executive runs it for piece 0 only.
  *
  * Errors (missing or unreadable file, a file gmsh cannot read as a mesh, no elements, unsupported
  * element types, CAD problems) are reported with vtkErrorMacro and fail the request; they never

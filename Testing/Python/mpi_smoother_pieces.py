@@ -1,6 +1,6 @@
-"""pvbatch under MPI (2 processes, --symmetric): the reader puts the whole mesh in piece 0 and
-leaves the other pieces empty, and the smoother smooths piece 0 and passes the empty piece
-through without an error; before, every process read and smoothed the whole mesh."""
+"""pvbatch under MPI (2 processes, --symmetric): the reader's whole mesh is piece 0 and the other
+piece is empty; the smoother smooths piece 0 and passes the empty piece through without an error
+(it used to fail there with "no 2D or 3D cells")."""
 import os
 import sys
 
