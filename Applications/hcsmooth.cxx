@@ -29,7 +29,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
-#include <limits>
 #include <string>
 
 namespace
@@ -65,42 +64,22 @@ struct Statistics
   double Minimum = 0, Maximum = 0, Mean = 0, Deviation = 0;
 };
 
-/// Table-1 statistics from the per-cell Quality and Inverted arrays. Quality of inverted cells
-/// is 0 by definition; cells with NaN quality (unsupported types) are not counted.
+/// The Table-1 row the quality filter (vtkMeshDistortionQuality, also run inside the smoother)
+/// stored as field data: Count, Inverted, Minimum, Maximum, Mean, StandardDeviation.
 Statistics Summarize(vtkUnstructuredGrid* grid)
 {
   Statistics s;
-  vtkDataArray* quality = grid->GetCellData()->GetArray("Quality");
-  vtkDataArray* inverted = grid->GetCellData()->GetArray("Inverted");
-  if (!quality)
+  vtkDataArray* row = grid->GetFieldData()->GetArray("AllCellsQualityStatistics");
+  if (!row || row->GetNumberOfComponents() < 6)
   {
     return s;
   }
-  double sum = 0, sum2 = 0;
-  s.Minimum = std::numeric_limits<double>::infinity();
-  s.Maximum = -s.Minimum;
-  for (vtkIdType c = 0; c < quality->GetNumberOfTuples(); ++c)
-  {
-    const double q = quality->GetComponent(c, 0);
-    if (std::isnan(q))
-    {
-      continue;
-    }
-    ++s.Count;
-    if (inverted && inverted->GetComponent(c, 0) != 0)
-    {
-      ++s.Inverted;
-    }
-    s.Minimum = std::min(s.Minimum, q);
-    s.Maximum = std::max(s.Maximum, q);
-    sum += q;
-    sum2 += q * q;
-  }
-  if (s.Count > 0)
-  {
-    s.Mean = sum / double(s.Count);
-    s.Deviation = std::sqrt(std::max(0.0, sum2 / double(s.Count) - s.Mean * s.Mean));
-  }
+  s.Count = static_cast<long long>(row->GetComponent(0, 0));
+  s.Inverted = static_cast<long long>(row->GetComponent(0, 1));
+  s.Minimum = row->GetComponent(0, 2);
+  s.Maximum = row->GetComponent(0, 3);
+  s.Mean = row->GetComponent(0, 4);
+  s.Deviation = row->GetComponent(0, 5);
   return s;
 }
 

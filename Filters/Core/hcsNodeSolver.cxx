@@ -506,57 +506,6 @@ NodeSolveResult SolveSurfaceNodeOn(const LocalObjective& objective,
   double u,
   double v,
   double localSize,
-  const NewtonOptions& options);
-} // namespace
-
-NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
-  const GeometryModel& geometry,
-  int tag,
-  const ParameterRange& uRange,
-  const ParameterRange& vRange,
-  long long node,
-  const double position[3],
-  double u,
-  double v,
-  double localSize,
-  const NewtonOptions& options)
-{
-  // A node outside its trimmed face (the overhang of a tangled mesh, as in the paper's Fig. 1)
-  // must still be able to move back: confining its steps to the face would freeze it where it
-  // is, and with it the tangle. It moves on the untrimmed surface until it is inside again;
-  // from then on it stays inside the face.
-  //
-  // A node inside its face first moves within the UV box, and the face classifier (a
-  // point-in-polygon test on the trimming loops, the most expensive call of a visit on a
-  // trimmed face) is asked once, about the final point. Only if that point left the face is
-  // the visit redone with every trial point classified.
-  SurfaceMap map{ &geometry, tag, uRange, vRange };
-  double qu = u;
-  double qv = v;
-  const bool inside = NormalizeParameter(uRange, qu) && NormalizeParameter(vRange, qv) &&
-                      geometry.SurfaceContains(tag, qu, qv);
-  map.Allowed = inside ? SurfaceMap::Domain::UVBox : SurfaceMap::Domain::WidenedUVBox;
-  NodeSolveResult result =
-    SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options);
-  if (inside && result.Moved &&
-      !geometry.SurfaceContains(tag, result.Parameters[0], result.Parameters[1]))
-  {
-    map.Allowed = SurfaceMap::Domain::TrimmedFace;
-    result = SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options);
-  }
-  return result;
-}
-
-namespace
-{
-NodeSolveResult SolveSurfaceNodeOn(const LocalObjective& objective,
-  const GeometryModel& geometry,
-  const SurfaceMap& map,
-  long long node,
-  const double position[3],
-  double u,
-  double v,
-  double localSize,
   const NewtonOptions& options)
 {
   const int tag = map.Tag;
@@ -602,6 +551,44 @@ NodeSolveResult SolveSurfaceNodeOn(const LocalObjective& objective,
   return result;
 }
 } // namespace
+
+NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
+  const GeometryModel& geometry,
+  int tag,
+  const ParameterRange& uRange,
+  const ParameterRange& vRange,
+  long long node,
+  const double position[3],
+  double u,
+  double v,
+  double localSize,
+  const NewtonOptions& options)
+{
+  // A node outside its trimmed face (the overhang of a tangled mesh, as in the paper's Fig. 1)
+  // must still be able to move back: confining its steps to the face would freeze it where it
+  // is, and with it the tangle. It moves on the untrimmed surface until it is inside again;
+  // from then on it stays inside the face.
+  //
+  // A node inside its face first moves within the UV box, and the face classifier (a
+  // point-in-polygon test on the trimming loops, the most expensive call of a visit on a
+  // trimmed face) is asked once, about the final point. Only if that point left the face is
+  // the visit redone with every trial point classified.
+  SurfaceMap map{ &geometry, tag, uRange, vRange };
+  double qu = u;
+  double qv = v;
+  const bool inside = NormalizeParameter(uRange, qu) && NormalizeParameter(vRange, qv) &&
+                      geometry.SurfaceContains(tag, qu, qv);
+  map.Allowed = inside ? SurfaceMap::Domain::UVBox : SurfaceMap::Domain::WidenedUVBox;
+  NodeSolveResult result =
+    SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options);
+  if (inside && result.Moved &&
+      !geometry.SurfaceContains(tag, result.Parameters[0], result.Parameters[1]))
+  {
+    map.Allowed = SurfaceMap::Domain::TrimmedFace;
+    result = SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options);
+  }
+  return result;
+}
 
 double CurveObjectiveDerivatives(const LocalObjective& objective,
   const GeometryModel& geometry,
