@@ -84,23 +84,11 @@ TEST(SmootherGear, RandomizedMeshUntangledOnTheCADModel)
 
   {
     SCOPED_TRACE("nodes on the CAD model");
-    const CADDeviation position = reference.PositionDeviation(hierarchical.Grid);
-    EXPECT_EQ(position.BadTags, 0);
-    EXPECT_GT(position.Checked[1], 0);
-    EXPECT_GT(position.Checked[2], 0);
-    EXPECT_LE(position.Maximum[1], tolerance) << "curve node " << position.Worst[1];
-    EXPECT_LE(position.Maximum[2], tolerance) << "surface node " << position.Worst[2];
-    const CADDeviation parameters = reference.ParameterDeviation(hierarchical.Grid);
-    EXPECT_EQ(parameters.BadTags, 0);
-    EXPECT_LE(parameters.Maximum[1], tolerance) << "curve node " << parameters.Worst[1];
-    EXPECT_LE(parameters.Maximum[2], tolerance) << "surface node " << parameters.Worst[2];
-    std::printf("model size %.6g; largest distance to the entity: curves %.3g, surfaces %.3g; "
-                "parameters vs position: curves %.3g, surfaces %.3g\n",
-      reference.ModelSize(),
-      position.Maximum[1],
-      position.Maximum[2],
-      parameters.Maximum[1],
-      parameters.Maximum[2]);
+    for (const std::string& violation :
+      CADPlacementViolations(reference, hierarchical.Grid, tolerance, true))
+    {
+      ADD_FAILURE() << violation;
+    }
     EXPECT_EQ(CountMovedVertexNodes(randomized, hierarchical.Grid), 0);
     EXPECT_EQ(CountMovedVertexNodes(original, fixed.Grid), 0);
     EXPECT_TRUE(GridSnapshot(randomized) == randomizedBefore) << "the filter modified its input";

@@ -48,12 +48,11 @@ TEST(SmootherToyBlock, LinearHexMeshUntangledOnItsCurvedFaces)
   EXPECT_GT(hierarchicalQuality.Minimum, fixedQuality.Minimum);
   EXPECT_GT(hierarchicalQuality.Mean, fixedQuality.Mean);
 
-  const CADDeviation position = reference.PositionDeviation(hierarchical.Grid);
-  EXPECT_EQ(position.BadTags, 0);
-  EXPECT_GT(position.Checked[1], 0);
-  EXPECT_GT(position.Checked[2], 0);
-  EXPECT_LE(position.Maximum[1], tolerance) << "curve node " << position.Worst[1];
-  EXPECT_LE(position.Maximum[2], tolerance) << "surface node " << position.Worst[2];
+  for (const std::string& violation :
+    CADPlacementViolations(reference, hierarchical.Grid, tolerance, false))
+  {
+    ADD_FAILURE() << violation;
+  }
   EXPECT_EQ(CountMovedVertexNodes(input, hierarchical.Grid), 0);
   EXPECT_TRUE(GridSnapshot(input) == inputBefore) << "the filter modified its input";
 }

@@ -800,4 +800,50 @@ inline std::vector<std::string> OutputContractViolations(vtkUnstructuredGrid* in
   return violations;
 }
 
+/// The checks "every curve/surface node on its entity" of the Table-1 tests, against the
+/// independent OpenCASCADE reference: no bad tag, some curve and some surface nodes checked, and
+/// the largest distance to the entity (and, with `withParameters`, between the stored
+/// parameters' image and the node) within `tolerance`. Prints the distances; returns one line
+/// per violated check.
+inline std::vector<std::string> CADPlacementViolations(const OCCTReference& reference,
+  vtkUnstructuredGrid* grid,
+  double tolerance,
+  bool withParameters)
+{
+  std::vector<std::string> violations;
+  auto check = [&](bool ok, const std::string& what)
+  {
+    if (!ok)
+    {
+      violations.push_back(what);
+    }
+  };
+  const CADDeviation position = reference.PositionDeviation(grid);
+  check(position.BadTags == 0, "nodes with a tag that is no entity of the model");
+  check(position.Checked[1] > 0, "no curve node checked");
+  check(position.Checked[2] > 0, "no surface node checked");
+  check(position.Maximum[1] <= tolerance,
+    "curve node " + std::to_string(position.Worst[1]) + " off its curve");
+  check(position.Maximum[2] <= tolerance,
+    "surface node " + std::to_string(position.Worst[2]) + " off its surface");
+  CADDeviation parameters;
+  if (withParameters)
+  {
+    parameters = reference.ParameterDeviation(grid);
+    check(parameters.BadTags == 0, "parameters: nodes with a tag that is no entity");
+    check(parameters.Maximum[1] <= tolerance,
+      "curve node " + std::to_string(parameters.Worst[1]) + ": parameters miss the node");
+    check(parameters.Maximum[2] <= tolerance,
+      "surface node " + std::to_string(parameters.Worst[2]) + ": parameters miss the node");
+  }
+  std::printf("model size %.6g; largest distance to the entity: curves %.3g, surfaces %.3g; "
+              "parameters vs position: curves %.3g, surfaces %.3g\n",
+    reference.ModelSize(),
+    position.Maximum[1],
+    position.Maximum[2],
+    parameters.Maximum[1],
+    parameters.Maximum[2]);
+  return violations;
+}
+
 } // namespace hcs_test
