@@ -245,6 +245,289 @@ std::string NodeClassificationReport::Summary() const
   return s.str();
 }
 
+namespace
+{
+
+// One node's classification and the shared state of the validation: what every check reads.
+struct NodeInput
+{
+  long long Index = 0;
+  int Dimension = 0;
+  int Tag = 0;
+  const double* Point = nullptr;
+  double* Parameters = nullptr;
+};
+
+struct Validation
+{
+  const GeometryModel& Model;
+  double Tolerance;
+  int Counts[4];
+  NodeClassificationReport& Report;
+  Collector& Issues;
+};
+
+// Dimension in 0..3 and tag in 1..count (volume tags only when the model has solids: a
+// surface-only model meshed in 3D has no TopAbs_SOLID to refer to). False: an issue was added.
+bool CheckDimensionAndTag(const NodeInput& node, Validation& v)
+{
+  const int dim = node.Dimension;
+  const int t = node.Tag;
+  if (dim < 0 || dim > 3)
+  {
+    std::ostringstream m;
+    m << "node " << node.Index << ": CAD entity dimension " << dim << " is not 0..3";
+    v.Issues.Add(node.Index, dim, t, 0.0, m.str());
+    return false;
+  }
+  const bool checkTag = dim < 3 || v.Counts[3] > 0;
+  if (checkTag && (t < 1 || t > v.Counts[dim]))
+  {
+    std::ostringstream m;
+    m << NodeLabel(node.Index, dim, t) << ": tag " << t << " is not in 1.." << v.Counts[dim]
+      << " (the model has " << v.Counts[dim] << " " << EntityName(dim) << " entities)";
+    v.Issues.Add(node.Index, dim, t, 0.0, m.str());
+    return false;
+  }
+  return true;
+}
+
+void CheckVertexNode(const NodeInput& node, Validation& v)
+{
+  double p[3];
+  v.Model.VertexPoint(node.Tag, p);
+  const double d = Distance(node.Point, p);
+  v.Report.MaximumDistance = std::max(v.Report.MaximumDistance, d);
+  if (!(d <= v.Tolerance))
+  {
+    std::ostringstream m;
+    m << NodeLabel(node.Index, node.Dimension, node.Tag) << ": node is " << d
+      << " away from its CAD vertex";
+    v.Issues.Add(node.Index, node.Dimension, node.Tag, d, m.str());
+  }
+}
+
+// The point of the node's stored parameters, or an empty answer with `problem` set when they
+// cannot be evaluated (not finite, outside the edge range). outsideFace: the surface point is
+// outside the trimmed face or its UV bounds.
+bool EvaluateStoredParameters(const NodeInput& node,
+  const Validation& v,
+  double p[3],
+  bool& outsideFace,
+  std::string& problem)
+{
+  const double* par = node.Parameters;
+  const int t = node.Tag;
+  outsideFace = false;
+  if (!std::isfinite(par[0]) || !std::isfinite(par[1]))
+  {
+    problem = "its parameters are not finite";
+    return false;
+  }
+  if (node.Dimension == 1)
+  {
+    const ParameterRange r = v.Model.CurveRange(t);
+    if (!ParameterInRange(r, par[0], RangeSlack(r)))
+    {
+      std::ostringstream m;
+      m << "parameter t=" << par[0] << " is outside the edge range [" << r.Min << ", " << r.Max
+        << "]";
+      problem = m.str();
+      return false;
+    }
+    v.Model.CurveD2(t, par[0], p, nullptr, nullptr);
+    return true;
+  }
+  // Outside the trimmed face is checked but only a warning (see the header); the distance to
+  // the surface point decides whether the parameters belong to the node.
+  const ParameterRange ru = v.Model.SurfaceURange(t);
+  const ParameterRange rv = v.Model.SurfaceVRange(t);
+  outsideFace = !ParameterInRange(ru, par[0], RangeSlack(ru)) ||
+                !ParameterInRange(rv, par[1], RangeSlack(rv)) ||
+                !v.Model.SurfaceContains(t, par[0], par[1]);
+  v.Model.SurfaceD2(t, par[0], par[1], p, nullptr, nullptr, nullptr, nullptr, nullptr);
+  return true;
+}
+
+// Checks a curve or surface node's stored parameters. True when they are accepted (possibly
+// with a warning); false with `problem` (and `given`, the distance of their point) otherwise.
+bool CheckStoredParameters(const NodeInput& node,
+  Validation& v,
+  std::string& problem,
+  double& given)
+{
+  double p[3];
+  bool outsideFace = false;
+  given = 0.0;
+  if (!EvaluateStoredParameters(node, v, p, outsideFace, problem))
+  {
+    return false;
+  }
+  given = Distance(node.Point, p);
+  const double* par = node.Parameters;
+  if (given <= v.Tolerance)
+  {
+    v.Report.MaximumDistance = std::max(v.Report.MaximumDistance, given);
+    if (outsideFace)
+    {
+      std::ostringstream m;
+      m << NodeLabel(node.Index, node.Dimension, node.Tag) << ": (u,v)=(" << par[0] << ", "
+        << par[1] << ") is on the surface but outside the trimmed face";
+      v.Issues.Warn(node.Index, node.Dimension, node.Tag, given, m.str());
+    }
+    return true;
+  }
+  std::ostringstream m;
+  m << "its parameters " << (node.Dimension == 1 ? "t=" : "(u,v)=") << par[0];
+  if (node.Dimension == 2)
+  {
+    m << ", " << par[1];
+  }
+  m << " evaluate to a point " << given << " away from the node";
+  problem = m.str();
+  return false;
+}
+
+// Nearest point of a surface node: the trimmed projection, and when that foot is not on the
+// node (a node outside the trimmed face of a tangled input lands on the face boundary), Newton
+// on the untrimmed surface from the foot and from the stored parameters. q and distance are the
+// best found (distance +inf when everything failed).
+void ProjectSurfaceNode(const NodeInput& node,
+  const Validation& v,
+  bool parametersMissing,
+  double q[2],
+  double& distance,
+  bool& outsideFace)
+{
+  const double* par = node.Parameters;
+  outsideFace = false;
+  if (!v.Model.ProjectOnSurface(node.Tag, node.Point, q[0], q[1], distance))
+  {
+    distance = std::numeric_limits<double>::infinity();
+  }
+  if (distance <= v.Tolerance)
+  {
+    return;
+  }
+  std::vector<std::array<double, 2>> starts;
+  if (std::isfinite(distance))
+  {
+    starts.push_back({ q[0], q[1] });
+  }
+  if (!parametersMissing && std::isfinite(par[0]) && std::isfinite(par[1]))
+  {
+    starts.push_back({ par[0], par[1] });
+  }
+  for (const auto& start : starts)
+  {
+    double a = start[0], b = start[1], d = 0.0;
+    if (ProjectOnUntrimmedSurface(v.Model, node.Tag, node.Point, a, b, d) && d < distance)
+    {
+      q[0] = a;
+      q[1] = b;
+      distance = d;
+      outsideFace = true;
+    }
+  }
+}
+
+// Recomputes a curve or surface node's parameters by projection (policy Reproject, or no
+// parameters at all); an issue when the projection fails or is still too far.
+void ReprojectNode(const NodeInput& node,
+  Validation& v,
+  bool parametersMissing,
+  const std::string& problem)
+{
+  const long long i = node.Index;
+  const int dim = node.Dimension;
+  const int t = node.Tag;
+  double distance = std::numeric_limits<double>::infinity();
+  double q[2] = { 0.0, 0.0 };
+  bool outsideFace = false;
+  if (dim == 1)
+  {
+    if (!v.Model.ProjectOnCurve(t, node.Point, q[0], distance))
+    {
+      distance = std::numeric_limits<double>::infinity();
+    }
+  }
+  else
+  {
+    ProjectSurfaceNode(node, v, parametersMissing, q, distance, outsideFace);
+  }
+  if (!std::isfinite(distance))
+  {
+    v.Issues.Add(i,
+      dim,
+      t,
+      0.0,
+      NodeLabel(i, dim, t) + ": projection on the " + EntityName(dim) + " failed" +
+        (problem.empty() ? "" : " (" + problem + ")"));
+    return;
+  }
+  node.Parameters[0] = q[0];
+  node.Parameters[1] = q[1];
+  ++v.Report.Reprojected;
+  v.Report.MaximumDistance = std::max(v.Report.MaximumDistance, distance);
+  if (!(distance <= v.Tolerance))
+  {
+    std::ostringstream m;
+    m << NodeLabel(i, dim, t) << ": node is " << distance << " away from the " << EntityName(dim)
+      << " even after projection";
+    if (!problem.empty())
+    {
+      m << " (" << problem << ")";
+    }
+    v.Issues.Add(i, dim, t, distance, m.str());
+  }
+  else if (outsideFace)
+  {
+    std::ostringstream m;
+    m << NodeLabel(i, dim, t) << ": projected to (u,v)=(" << q[0] << ", " << q[1]
+      << "), on the surface but outside the trimmed face";
+    v.Issues.Warn(i, dim, t, distance, m.str());
+  }
+}
+
+// All checks of one node, in order: dimension and tag, then by dimension.
+void ValidateNode(const NodeInput& node,
+  Validation& v,
+  bool parametersMissing,
+  InvalidParameterPolicy policy)
+{
+  if (!CheckDimensionAndTag(node, v) || node.Dimension == 3)
+  {
+    return; // volume nodes carry no geometry
+  }
+  if (node.Dimension == 0)
+  {
+    CheckVertexNode(node, v);
+    return;
+  }
+  std::string problem;
+  if (!parametersMissing)
+  {
+    double given = 0.0;
+    if (CheckStoredParameters(node, v, problem, given))
+    {
+      return;
+    }
+    if (policy == InvalidParameterPolicy::Fail)
+    {
+      v.Report.MaximumDistance = std::max(v.Report.MaximumDistance, given);
+      v.Issues.Add(node.Index,
+        node.Dimension,
+        node.Tag,
+        given,
+        NodeLabel(node.Index, node.Dimension, node.Tag) + ": " + problem);
+      return;
+    }
+  }
+  ReprojectNode(node, v, parametersMissing, problem);
+}
+
+} // namespace
+
 NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
   const double* points,
   long long numberOfNodes,
@@ -257,204 +540,19 @@ NodeClassificationReport ValidateNodeClassification(const GeometryModel& model,
 {
   NodeClassificationReport report;
   Collector issues(report);
-  const double tolerance = relativeTolerance * model.ModelSize();
-  report.Tolerance = tolerance;
-  const int counts[4] = { model.NumberOfEntities(0),
-    model.NumberOfEntities(1),
-    model.NumberOfEntities(2),
-    model.NumberOfEntities(3) };
-
+  report.Tolerance = relativeTolerance * model.ModelSize();
+  Validation validation{ model,
+    report.Tolerance,
+    { model.NumberOfEntities(0),
+      model.NumberOfEntities(1),
+      model.NumberOfEntities(2),
+      model.NumberOfEntities(3) },
+    report,
+    issues };
   for (long long i = 0; i < numberOfNodes; ++i)
   {
-    const int dim = dimension[i];
-    const int t = tag[i];
-    const double* x = points + 3 * i;
-    double* par = parameters + 2 * i;
-    if (dim < 0 || dim > 3)
-    {
-      std::ostringstream m;
-      m << "node " << i << ": CAD entity dimension " << dim << " is not 0..3";
-      issues.Add(i, dim, t, 0.0, m.str());
-      continue;
-    }
-    // Volume nodes carry no geometry; their tag can only be checked when the model has solids
-    // (a surface-only model meshed in 3D has no TopAbs_SOLID to refer to).
-    const bool checkTag = dim < 3 || counts[3] > 0;
-    if (checkTag && (t < 1 || t > counts[dim]))
-    {
-      std::ostringstream m;
-      m << NodeLabel(i, dim, t) << ": tag " << t << " is not in 1.." << counts[dim]
-        << " (the model has " << counts[dim] << " " << EntityName(dim) << " entities)";
-      issues.Add(i, dim, t, 0.0, m.str());
-      continue;
-    }
-    if (dim == 3)
-    {
-      continue;
-    }
-    if (dim == 0)
-    {
-      double p[3];
-      model.VertexPoint(t, p);
-      const double d = Distance(x, p);
-      report.MaximumDistance = std::max(report.MaximumDistance, d);
-      if (!(d <= tolerance))
-      {
-        std::ostringstream m;
-        m << NodeLabel(i, dim, t) << ": node is " << d << " away from its CAD vertex";
-        issues.Add(i, dim, t, d, m.str());
-      }
-      continue;
-    }
-
-    // Curve or surface node: check the given parameters, unless there are none.
-    std::string problem;
-    if (!parametersMissing)
-    {
-      bool evaluated = false;
-      bool outsideFace = false;
-      double p[3];
-      if (!std::isfinite(par[0]) || !std::isfinite(par[1]))
-      {
-        problem = "its parameters are not finite";
-      }
-      else if (dim == 1)
-      {
-        const ParameterRange r = model.CurveRange(t);
-        if (!ParameterInRange(r, par[0], RangeSlack(r)))
-        {
-          std::ostringstream m;
-          m << "parameter t=" << par[0] << " is outside the edge range [" << r.Min << ", " << r.Max
-            << "]";
-          problem = m.str();
-        }
-        else
-        {
-          model.CurveD2(t, par[0], p, nullptr, nullptr);
-          evaluated = true;
-        }
-      }
-      else
-      {
-        // Outside the trimmed face is checked but only a warning (see the header); the distance
-        // to the surface point decides whether the parameters belong to the node.
-        const ParameterRange ru = model.SurfaceURange(t);
-        const ParameterRange rv = model.SurfaceVRange(t);
-        outsideFace = !ParameterInRange(ru, par[0], RangeSlack(ru)) ||
-                      !ParameterInRange(rv, par[1], RangeSlack(rv)) ||
-                      !model.SurfaceContains(t, par[0], par[1]);
-        model.SurfaceD2(t, par[0], par[1], p, nullptr, nullptr, nullptr, nullptr, nullptr);
-        evaluated = true;
-      }
-      double given = 0.0;
-      if (evaluated)
-      {
-        given = Distance(x, p);
-        if (given <= tolerance)
-        {
-          report.MaximumDistance = std::max(report.MaximumDistance, given);
-          if (outsideFace)
-          {
-            std::ostringstream m;
-            m << NodeLabel(i, dim, t) << ": (u,v)=(" << par[0] << ", " << par[1]
-              << ") is on the surface but outside the trimmed face";
-            issues.Warn(i, dim, t, given, m.str());
-          }
-          continue;
-        }
-        std::ostringstream m;
-        m << "its parameters " << (dim == 1 ? "t=" : "(u,v)=") << par[0];
-        if (dim == 2)
-        {
-          m << ", " << par[1];
-        }
-        m << " evaluate to a point " << given << " away from the node";
-        problem = m.str();
-      }
-      if (policy == InvalidParameterPolicy::Fail)
-      {
-        report.MaximumDistance = std::max(report.MaximumDistance, given);
-        issues.Add(i, dim, t, given, NodeLabel(i, dim, t) + ": " + problem);
-        continue;
-      }
-    }
-
-    // Reproject (policy, or no parameters at all).
-    double distance = std::numeric_limits<double>::infinity();
-    double q[2] = { 0.0, 0.0 };
-    bool outsideFace = false;
-    if (dim == 1)
-    {
-      if (!model.ProjectOnCurve(t, x, q[0], distance))
-      {
-        distance = std::numeric_limits<double>::infinity();
-      }
-    }
-    else
-    {
-      if (!model.ProjectOnSurface(t, x, q[0], q[1], distance))
-      {
-        distance = std::numeric_limits<double>::infinity();
-      }
-      if (!(distance <= tolerance))
-      {
-        // The node may be on the surface but outside the trimmed face (tangled input): the
-        // trimmed projection then lands on the face boundary, the nearest point of the surface
-        // is beyond it. Newton from the boundary foot, and from the given parameters.
-        std::vector<std::array<double, 2>> starts;
-        if (std::isfinite(distance))
-        {
-          starts.push_back({ q[0], q[1] });
-        }
-        if (!parametersMissing && std::isfinite(par[0]) && std::isfinite(par[1]))
-        {
-          starts.push_back({ par[0], par[1] });
-        }
-        for (const auto& start : starts)
-        {
-          double a = start[0], b = start[1], d = 0.0;
-          if (ProjectOnUntrimmedSurface(model, t, x, a, b, d) && d < distance)
-          {
-            q[0] = a;
-            q[1] = b;
-            distance = d;
-            outsideFace = true;
-          }
-        }
-      }
-    }
-    if (!std::isfinite(distance))
-    {
-      issues.Add(i,
-        dim,
-        t,
-        0.0,
-        NodeLabel(i, dim, t) + ": projection on the " + EntityName(dim) + " failed" +
-          (problem.empty() ? "" : " (" + problem + ")"));
-      continue;
-    }
-    par[0] = q[0];
-    par[1] = q[1];
-    ++report.Reprojected;
-    report.MaximumDistance = std::max(report.MaximumDistance, distance);
-    if (!(distance <= tolerance))
-    {
-      std::ostringstream m;
-      m << NodeLabel(i, dim, t) << ": node is " << distance << " away from the " << EntityName(dim)
-        << " even after projection";
-      if (!problem.empty())
-      {
-        m << " (" << problem << ")";
-      }
-      issues.Add(i, dim, t, distance, m.str());
-    }
-    else if (outsideFace)
-    {
-      std::ostringstream m;
-      m << NodeLabel(i, dim, t) << ": projected to (u,v)=(" << q[0] << ", " << q[1]
-        << "), on the surface but outside the trimmed face";
-      issues.Warn(i, dim, t, distance, m.str());
-    }
+    const NodeInput node{ i, dimension[i], tag[i], points + 3 * i, parameters + 2 * i };
+    ValidateNode(node, validation, parametersMissing, policy);
   }
   return report;
 }

@@ -1,0 +1,107 @@
+#include "hcsMeshState.h"
+
+#include "hcsDistortion.h"
+#include "hcsReferenceElement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace hcs
+{
+
+namespace
+{
+
+// Largest linear element: 8 nodes of 3 coordinates.
+constexpr int MaximumElementCoordinates = 24;
+// Cells per block of the parallel evaluation: fixed, so the sums do not depend on the threads.
+constexpr long long BlockSize = 1024;
+
+// The sums and extrema of one block of cells.
+struct Partial
+{
+  double Objective = 0.0;
+  double MinimumDeterminant = std::numeric_limits<double>::infinity();
+  double MinimumQuality = std::numeric_limits<double>::infinity();
+  double SumQuality = 0.0;
+  double SumMeasure = 0.0;
+  long long Inverted = 0;
+};
+
+void EvaluateBlock(const SmoothingTopology& topology,
+  const LocalObjective& objective,
+  bool withObjective,
+  long long first,
+  long long end,
+  Partial& p)
+{
+  double X[MaximumElementCoordinates];
+  for (long long c = first; c < end; ++c)
+  {
+    const ReferenceElement& ref = *topology.CellReference[static_cast<std::size_t>(c)];
+    objective.GatherCell(c, -1, nullptr, X);
+    const ElementQuality quality = EvaluateElementQuality(ref, X);
+    p.MinimumDeterminant = std::min(p.MinimumDeterminant, quality.MinimumDeterminant);
+    p.MinimumQuality = std::min(p.MinimumQuality, quality.Quality);
+    p.SumQuality += quality.Quality;
+    p.Inverted += quality.Inverted ? 1 : 0;
+    p.SumMeasure += std::abs(ElementMeasure(ref, X));
+    if (withObjective)
+    {
+      p.Objective += ElementObjective(ref, X, objective.Delta());
+    }
+  }
+}
+
+} // namespace
+
+MeshState EvaluateMeshState(const SmoothingMesh& mesh,
+  const SmoothingTopology& topology,
+  const LocalObjective& objective,
+  bool withObjective,
+  ThreadArena& arena)
+{
+  const long long cells = mesh.NumberOfCells();
+  const long long blocks = (cells + BlockSize - 1) / BlockSize;
+  std::vector<Partial> partials(static_cast<std::size_t>(blocks));
+  arena.ParallelFor(blocks,
+    1,
+    [&](std::ptrdiff_t first, std::ptrdiff_t last, int /*thread*/)
+    {
+      for (std::ptrdiff_t b = first; b < last; ++b)
+      {
+        EvaluateBlock(topology,
+          objective,
+          withObjective,
+          b * BlockSize,
+          std::min(cells, (b + 1) * BlockSize),
+          partials[static_cast<std::size_t>(b)]);
+      }
+    });
+  Partial total;
+  for (const Partial& p : partials)
+  {
+    total.Objective += p.Objective;
+    total.MinimumDeterminant = std::min(total.MinimumDeterminant, p.MinimumDeterminant);
+    total.MinimumQuality = std::min(total.MinimumQuality, p.MinimumQuality);
+    total.SumQuality += p.SumQuality;
+    total.SumMeasure += p.SumMeasure;
+    total.Inverted += p.Inverted;
+  }
+  MeshState state;
+  state.Objective = total.Objective;
+  state.Inverted = total.Inverted;
+  if (cells > 0)
+  {
+    state.MinimumDeterminant = total.MinimumDeterminant;
+    state.MinimumQuality = total.MinimumQuality;
+    state.MeanQuality = total.SumQuality / static_cast<double>(cells);
+    const double mean = total.SumMeasure / static_cast<double>(cells);
+    state.ReferenceDeterminant = mean > 0.0 ? mean : 1.0;
+  }
+  return state;
+}
+
+} // namespace hcs
