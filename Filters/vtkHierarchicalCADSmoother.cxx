@@ -29,7 +29,9 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <sstream>
+#include <string>
 
 vtkStandardNewMacro(vtkHierarchicalCADSmoother);
 
@@ -126,42 +128,80 @@ vtkDataArray* vtkHierarchicalCADSmoother::ClassificationArray(int index,
 }
 
 //------------------------------------------------------------------------------------------------
+/// What the steps of RequestData hand to each other.
+struct vtkHierarchicalCADSmoother::Work
+{
+  vtkUnstructuredGrid* Input = nullptr;
+  hcs::SmoothingMesh Mesh;
+  bool ParametersMissing = false;
+  std::string ParameterArrayName = "CADParametricCoordinates";
+  std::unique_ptr<hcs::OCCTModel> Model;
+  hcs::SmootherResult Result;
+};
+
+//------------------------------------------------------------------------------------------------
 int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
-  vtkDataObject* inputObject = vtkDataObject::GetData(inputVector[0], 0);
-  vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(inputObject);
+  Work work;
+  work.Input = this->CheckRequest(vtkDataObject::GetData(inputVector[0], 0));
+  if (!work.Input)
+  {
+    return 0;
+  }
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
-  vtkTable* history = vtkTable::GetData(outputVector, 1);
+  this->UpdateProgress(0.0);
+  if (work.Input->GetNumberOfPoints() == 0 && work.Input->GetNumberOfCells() == 0)
+  {
+    // An empty piece of a distributed mesh (or an empty mesh): nothing to smooth, no error.
+    output->ShallowCopy(work.Input);
+    this->UpdateProgress(1.0);
+    return 1;
+  }
+  if (!this->ReadClassification(inputVector, work) || !this->ExtractSmoothedCells(work))
+  {
+    return 0;
+  }
+  FreezeNodes(work);
+  if (!this->LoadAndValidateCAD(work) || !this->RunSmoother(work))
+  {
+    return 0;
+  }
+  WriteOutput(work, output);
+  WriteHistory(work.Result, vtkTable::GetData(outputVector, 1));
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+//------------------------------------------------------------------------------------------------
+vtkUnstructuredGrid* vtkHierarchicalCADSmoother::CheckRequest(vtkDataObject* inputObject)
+{
+  vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(inputObject);
   if (!input)
   {
     vtkErrorMacro("The input must be a vtkUnstructuredGrid, got "
                   << (inputObject ? inputObject->GetClassName() : "nothing")
                   << ". Convert it first (e.g. vtkAppendFilter, or ParaView's Merge Blocks).");
-    return 0;
+    return nullptr;
   }
   if (!this->CADFileName || !*this->CADFileName)
   {
     vtkErrorMacro("No CAD file: set CADFileName to the STEP, IGES or BREP model of the mesh.");
-    return 0;
+    return nullptr;
   }
   if (!std::ifstream(this->CADFileName).good())
   {
     vtkErrorMacro("Cannot open the CAD file '" << this->CADFileName << "'.");
-    return 0;
+    return nullptr;
   }
-  this->UpdateProgress(0.0);
-  if (input->GetNumberOfPoints() == 0 && input->GetNumberOfCells() == 0)
-  {
-    // An empty piece of a distributed mesh (or an empty mesh): nothing to smooth, no error.
-    output->ShallowCopy(input);
-    this->UpdateProgress(1.0);
-    return 1;
-  }
+  return input;
+}
 
-  // ---- classification arrays ------------------------------------------------------------------
-  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::ReadClassification(vtkInformationVector** inputVector, Work& work)
+{
+  const vtkIdType numberOfPoints = work.Input->GetNumberOfPoints();
   vtkDataArray* dimensionArray = this->ClassificationArray(0, "CADEntityDimension", inputVector);
   vtkDataArray* tagArray = this->ClassificationArray(1, "CADEntityTag", inputVector);
   vtkDataArray* parameterArray =
@@ -173,13 +213,13 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
                   << " (input arrays 0 and 1, by default CADEntityDimension and CADEntityTag). "
                      "Every node must be classified on the CAD model: read a Gmsh mesh with "
                      "the Gmsh CAD Mesh Reader, or add the arrays.");
-    return 0;
+    return false;
   }
   if (dimensionArray->GetNumberOfComponents() != 1 || tagArray->GetNumberOfComponents() != 1)
   {
     vtkErrorMacro("The point arrays " << dimensionArray->GetName() << " and " << tagArray->GetName()
                                       << " must have one component.");
-    return 0;
+    return false;
   }
   if (parameterArray && parameterArray->GetNumberOfComponents() != 2)
   {
@@ -187,32 +227,39 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
                                      << parameterArray->GetNumberOfComponents()
                                      << " components; CAD parametric coordinates have 2: (t, 0) "
                                         "on a curve, (u, v) on a surface.");
-    return 0;
+    return false;
   }
 
-  hcs::SmoothingMesh mesh;
+  hcs::SmoothingMesh& mesh = work.Mesh;
   std::string error;
   if (!ToIntegers(dimensionArray, mesh.NodeDimension, error) ||
       !ToIntegers(tagArray, mesh.NodeTag, error))
   {
     vtkErrorMacro("Invalid CAD classification: " << error << ".");
-    return 0;
+    return false;
   }
-  const bool parametersMissing = parameterArray == nullptr;
+  work.ParametersMissing = parameterArray == nullptr;
+  work.ParameterArrayName = ArrayName(parameterArray, "CADParametricCoordinates");
   mesh.NodeParameters.assign(static_cast<std::size_t>(2 * numberOfPoints), 0.0);
   for (vtkIdType p = 0; parameterArray && p < numberOfPoints; ++p)
   {
     mesh.NodeParameters[static_cast<std::size_t>(2 * p)] = parameterArray->GetComponent(p, 0);
     mesh.NodeParameters[static_cast<std::size_t>(2 * p + 1)] = parameterArray->GetComponent(p, 1);
   }
+  return true;
+}
 
-  // ---- cells ------------------------------------------------------------------------------------
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::ExtractSmoothedCells(Work& work)
+{
+  vtkUnstructuredGrid* input = work.Input;
+  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
   const int dimension = hcs::HighestCellDimension(input);
   if (numberOfPoints == 0 || dimension < 2)
   {
     vtkErrorMacro("The input has no 2D or 3D cells to smooth ("
                   << input->GetNumberOfCells() << " cells, " << numberOfPoints << " points).");
-    return 0;
+    return false;
   }
   // Cells of lower dimension (boundary faces exported with a volume mesh, lines, vertices) are
   // carried along to the output; they follow their nodes but take no part in the objective.
@@ -223,51 +270,62 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
                   << hcs::DescribeUnsupportedCells(cells)
                   << ". Supported: linear triangles and quadrilaterals (2D), tetrahedra, "
                      "hexahedra, wedges and pyramids (3D).");
-    return 0;
+    return false;
   }
   if (cells.InvalidPointIds > 0)
   {
     vtkErrorMacro(<< cells.InvalidPointIds << " cells reference point ids outside the grid's "
                   << numberOfPoints << " points: the input is corrupt.");
-    return 0;
+    return false;
   }
+  hcs::SmoothingMesh& mesh = work.Mesh;
   mesh.Dimension = dimension;
   mesh.Points = hcs::PointsAsDoubles(input->GetPoints());
   mesh.CellTypes = std::move(cells.Types);
   mesh.CellOffsets = std::move(cells.Offsets);
   mesh.CellConnectivity = std::move(cells.Connectivity);
+  return dimension == 3 || this->CheckPlanar(work);
+}
 
-  if (dimension == 2)
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::CheckPlanar(const Work& work)
+{
+  // A 2D mesh is smoothed in its plane (the paper's Fig. 1 setting); a surface mesh on a
+  // curved face would need the distortion measured on the surface, which the core lacks.
+  const hcs::SmoothingMesh& mesh = work.Mesh;
+  hcs::MeshView view;
+  view.Types = mesh.CellTypes.data();
+  view.Offsets = mesh.CellOffsets.data();
+  view.Connectivity = mesh.CellConnectivity.data();
+  view.NumberOfCells = mesh.NumberOfCells();
+  view.Points = mesh.Points.data();
+  view.NumberOfPoints = mesh.NumberOfNodes();
+  hcs::PlanarFrame frame;
+  const bool hasFrame = hcs::ComputeMeshPlanarFrame(view, frame);
+  const double distance = hasFrame ? hcs::MaximumPlaneDistance(view, frame) : 0.0;
+  if (!hasFrame || distance > 1e-6 * work.Input->GetLength())
   {
-    // A 2D mesh is smoothed in its plane (the paper's Fig. 1 setting); a surface mesh on a
-    // curved face would need the distortion measured on the surface, which the core lacks.
-    hcs::MeshView view;
-    view.Types = mesh.CellTypes.data();
-    view.Offsets = mesh.CellOffsets.data();
-    view.Connectivity = mesh.CellConnectivity.data();
-    view.NumberOfCells = mesh.NumberOfCells();
-    view.Points = mesh.Points.data();
-    view.NumberOfPoints = mesh.NumberOfNodes();
-    hcs::PlanarFrame frame;
-    const bool hasFrame = hcs::ComputeMeshPlanarFrame(view, frame);
-    const double distance = hasFrame ? hcs::MaximumPlaneDistance(view, frame) : 0.0;
-    if (!hasFrame || distance > 1e-6 * input->GetLength())
-    {
-      vtkErrorMacro("The input's 2D cells do not lie in one plane (largest distance from their "
-                    "mean plane "
-                    << distance << "): only planar 2D meshes and volume meshes can be smoothed.");
-      return 0;
-    }
+    vtkErrorMacro("The input's 2D cells do not lie in one plane (largest distance from their "
+                  "mean plane "
+                  << distance << "): only planar 2D meshes and volume meshes can be smoothed.");
+    return false;
   }
+  return true;
+}
 
+//------------------------------------------------------------------------------------------------
+void vtkHierarchicalCADSmoother::FreezeNodes(Work& work)
+{
   // Nodes that must not move: ghost copies owned by another piece of a distributed mesh (their
   // owner moves them), and points no smoothed cell uses (nothing would constrain them).
+  hcs::SmoothingMesh& mesh = work.Mesh;
+  const vtkIdType numberOfPoints = work.Input->GetNumberOfPoints();
   mesh.Frozen.assign(static_cast<std::size_t>(numberOfPoints), 1);
   for (const long long node : mesh.CellConnectivity)
   {
     mesh.Frozen[static_cast<std::size_t>(node)] = 0;
   }
-  if (vtkUnsignedCharArray* ghosts = input->GetPointGhostArray())
+  if (vtkUnsignedCharArray* ghosts = work.Input->GetPointGhostArray())
   {
     for (vtkIdType p = 0; p < numberOfPoints; ++p)
     {
@@ -277,25 +335,30 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
       }
     }
   }
+}
 
-  // ---- CAD model and validation of the classification ---------------------------------------
-  std::unique_ptr<hcs::OCCTModel> model = hcs::OCCTModel::Load(this->CADFileName, error);
-  if (!model)
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::LoadAndValidateCAD(Work& work)
+{
+  std::string error;
+  work.Model = hcs::OCCTModel::Load(this->CADFileName, error);
+  if (!work.Model)
   {
     vtkErrorMacro("Cannot use the CAD file '" << this->CADFileName << "': " << error);
-    return 0;
+    return false;
   }
   if (this->GetAbortExecute())
   {
-    return 0;
+    return false;
   }
-  const hcs::NodeClassificationReport report = hcs::ValidateNodeClassification(*model,
+  hcs::SmoothingMesh& mesh = work.Mesh;
+  const hcs::NodeClassificationReport report = hcs::ValidateNodeClassification(*work.Model,
     mesh.Points.data(),
-    numberOfPoints,
+    work.Input->GetNumberOfPoints(),
     mesh.NodeDimension.data(),
     mesh.NodeTag.data(),
     mesh.NodeParameters.data(),
-    parametersMissing,
+    work.ParametersMissing,
     this->ReprojectInvalidParameters ? hcs::InvalidParameterPolicy::Reproject
                                      : hcs::InvalidParameterPolicy::Fail);
   if (!report.Valid)
@@ -306,9 +369,9 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
                          ? ""
                          : " Turn ReprojectInvalidParameters on to recompute bad parameters by "
                            "projection."));
-    return 0;
+    return false;
   }
-  if (parametersMissing)
+  if (work.ParametersMissing)
   {
     vtkWarningMacro("The input has no CAD parametric coordinates (input array 2): they were "
                     "computed by projecting the curve and surface nodes on the CAD model.");
@@ -320,8 +383,12 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
                        "recomputed by projection on the CAD model.");
   }
   this->UpdateProgress(0.05);
+  return true;
+}
 
-  // ---- Algorithm 1 --------------------------------------------------------------------------
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::RunSmoother(Work& work)
+{
   hcs::SmootherOptions options;
   options.Tolerance = this->Tolerance;
   options.MaximumSweeps = this->MaximumSweeps;
@@ -330,17 +397,18 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   options.SmoothSurfaces = this->SmoothSurfaces;
   options.SmoothVolume = this->SmoothVolume;
   options.Threads = this->NumberOfThreads;
-  const hcs::HierarchicalSmoother smoother(model.get(), options);
-  const hcs::SmootherResult result = smoother.Run(mesh,
+  const hcs::HierarchicalSmoother smoother(work.Model.get(), options);
+  work.Result = smoother.Run(work.Mesh,
     [this](double fraction)
     {
       this->UpdateProgress(0.05 + 0.9 * fraction);
       return !this->GetAbortExecute();
     });
+  const hcs::SmootherResult& result = work.Result;
   if (result.History.empty() && !result.Aborted)
   {
     vtkErrorMacro("The smoother cannot run on this mesh: " << result.Message << ".");
-    return 0;
+    return false;
   }
   if (result.Aborted)
   {
@@ -351,10 +419,17 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   {
     vtkWarningMacro("Smoothing " << result.Message << ".");
   }
+  return true;
+}
 
-  // ---- output: the input's structure and arrays, the new points and parameters --------------
+//------------------------------------------------------------------------------------------------
+void vtkHierarchicalCADSmoother::WriteOutput(const Work& work, vtkUnstructuredGrid* output)
+{
+  // The input's structure and arrays, the new points and parameters, the quality arrays.
+  const hcs::SmoothingMesh& mesh = work.Mesh;
+  const vtkIdType numberOfPoints = work.Input->GetNumberOfPoints();
   vtkNew<vtkUnstructuredGrid> smoothed;
-  smoothed->ShallowCopy(input);
+  smoothed->ShallowCopy(work.Input);
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(numberOfPoints);
@@ -363,7 +438,7 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   smoothed->SetPoints(points);
 
   vtkNew<vtkDoubleArray> parameters;
-  parameters->SetName(ArrayName(parameterArray, "CADParametricCoordinates"));
+  parameters->SetName(work.ParameterArrayName.c_str());
   parameters->SetNumberOfComponents(2);
   parameters->SetNumberOfTuples(numberOfPoints);
   std::copy(mesh.NodeParameters.begin(), mesh.NodeParameters.end(), parameters->GetPointer(0));
@@ -372,10 +447,16 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
 
   vtkNew<vtkMeshDistortionQuality> quality;
   quality->SetInputData(smoothed);
-  quality->SetCellDimension(dimension); // carried-along boundary faces are not smoothed cells
+  quality->SetCellDimension(mesh.Dimension); // carried-along boundary faces are not smoothed
   quality->Update();
   output->ShallowCopy(quality->GetOutput());
+  WriteStatus(work.Result, output);
+}
 
+//------------------------------------------------------------------------------------------------
+void vtkHierarchicalCADSmoother::WriteStatus(const hcs::SmootherResult& result,
+  vtkUnstructuredGrid* output)
+{
   vtkNew<vtkIntArray> converged;
   converged->SetName("SmootherConverged");
   converged->InsertNextValue(result.Converged ? 1 : 0);
@@ -388,8 +469,12 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   message->SetName("SmootherMessage");
   message->InsertNextValue(result.Converged ? "converged" : result.Message);
   output->GetFieldData()->AddArray(message);
+}
 
-  // ---- port 1: the convergence history, one row per sweep (row 0 = the input) --------------
+//------------------------------------------------------------------------------------------------
+void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result, vtkTable* history)
+{
+  // Port 1: the convergence history, one row per sweep (row 0 = the input).
   const char* columns[] = { "Sweep",
     "Objective",
     "Delta",
@@ -426,8 +511,6 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
         ->SetValue(static_cast<vtkIdType>(r), values[k]);
     }
   }
-  this->UpdateProgress(1.0);
-  return 1;
 }
 
 //------------------------------------------------------------------------------------------------

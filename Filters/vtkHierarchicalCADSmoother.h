@@ -37,6 +37,11 @@
 #include "vtkUnstructuredGridAlgorithm.h"
 
 class vtkDataArray;
+class vtkTable;
+namespace hcs
+{
+struct SmootherResult;
+}
 
 class HCSFILTERS_EXPORT vtkHierarchicalCADSmoother : public vtkUnstructuredGridAlgorithm
 {
@@ -135,6 +140,29 @@ protected:
   int NumberOfThreads = 0;
 
 private:
+  // The steps of RequestData, in order. Each reports its own error and returns false (or null)
+  // when the request must fail.
+  struct Work; // what the steps hand to each other (defined in the .cxx)
+  /// The input as an unstructured grid, once the CAD file name is usable; null otherwise.
+  vtkUnstructuredGrid* CheckRequest(vtkDataObject* inputObject);
+  /// The classification point arrays into work.Mesh (dimension, tag, parameters).
+  bool ReadClassification(vtkInformationVector** inputVector, Work& work);
+  /// The cells of the highest dimension into work.Mesh; 2D cells must lie in one plane.
+  bool ExtractSmoothedCells(Work& work);
+  bool CheckPlanar(const Work& work);
+  /// Ghost points and points of no smoothed cell never move.
+  static void FreezeNodes(Work& work);
+  /// Loads the CAD model and checks (or, with ReprojectInvalidParameters, repairs) the
+  /// classification against it.
+  bool LoadAndValidateCAD(Work& work);
+  /// Algorithm 1 on work.Mesh, with progress and abort.
+  bool RunSmoother(Work& work);
+  /// Port 0: the input with the smoothed points and parameters, quality arrays and status.
+  static void WriteOutput(const Work& work, vtkUnstructuredGrid* output);
+  static void WriteStatus(const hcs::SmootherResult& result, vtkUnstructuredGrid* output);
+  /// Port 1: one row per sweep.
+  static void WriteHistory(const hcs::SmootherResult& result, vtkTable* history);
+
   vtkHierarchicalCADSmoother(const vtkHierarchicalCADSmoother&) = delete;
   void operator=(const vtkHierarchicalCADSmoother&) = delete;
 };
