@@ -5,13 +5,16 @@
       <Documentation
         long_help="Untangles and smooths a mesh while curve and surface nodes slide on the CAD model."
         short_help="Hierarchical untangling and smoothing on the CAD model.">
-        Minimizes the regularized shape distortion of the elements node by node with a hierarchical
-        non-linear Gauss-Seidel: curve nodes move along their CAD curve (parameter t), then surface
-        nodes on their CAD surface (parameters u,v), then interior nodes in xyz. Only nodes on CAD
-        vertices are fixed. The point arrays CADEntityDimension, CADEntityTag and
-        CADParametricCoordinates classify every node on the CAD model given by CAD File Name
-        (STEP, IGES or BREP). The output has per-cell Quality, Distortion and Inverted arrays; the
-        second output is a table with the convergence history, one row per sweep.
+        Untangles and smooths a linear mesh (planar triangles and quadrilaterals, or tetrahedra,
+        hexahedra, wedges and pyramids) without leaving the CAD model. It minimizes the
+        regularized shape distortion of the elements node by node, sweep after sweep (a
+        non-linear Gauss-Seidel): nodes on CAD curves move along their curve (parameter t), nodes
+        on CAD surfaces move on their surface (parameters u, v), interior nodes move freely in
+        xyz. Only nodes on CAD vertices stay fixed. The input needs the point arrays
+        CADEntityDimension, CADEntityTag and, optionally, CADParametricCoordinates, as written by
+        the Gmsh CAD Mesh Reader; the CAD model is the STEP, IGES or BREP file of CAD File Name.
+        Output 0 is the smoothed mesh with the cell arrays Quality, Distortion, Inverted and
+        MinimumScaledJacobian; output 1 is the convergence history, one row per sweep.
       </Documentation>
 
       <InputProperty name="Input" command="SetInputConnection">
@@ -22,8 +25,13 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkUnstructuredGrid"/>
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" attribute_type="point"/>
-        <Documentation>An unstructured grid whose nodes are classified on the CAD model.</Documentation>
+        <!-- The array selectors list only point arrays with the right number of components. -->
+        <InputArrayDomain name="one_component_point_array" attribute_type="point"
+                          number_of_components="1"/>
+        <InputArrayDomain name="two_component_point_array" attribute_type="point"
+                          number_of_components="2"/>
+        <Documentation>An unstructured grid whose nodes are classified on the CAD model (open a
+          .msh file with the Gmsh CAD Mesh Reader).</Documentation>
       </InputProperty>
 
       <StringVectorProperty name="CADFileName" label="CAD File Name" command="SetCADFileName"
@@ -36,68 +44,53 @@
           (.brep, .brp). Entity tags index TopExp::MapShapes of this model.</Documentation>
       </StringVectorProperty>
 
-      <StringVectorProperty name="CADEntityDimension" label="CAD Entity Dimension"
-                            command="SetInputArrayToProcess" number_of_elements="5"
-                            element_types="0 0 0 0 2" default_values_delimiter=";"
-                            default_values="0;0;0;0;CADEntityDimension" animateable="0">
-        <ArrayListDomain name="array_list" input_domain_name="input_array">
-          <RequiredProperties>
-            <Property name="Input" function="Input"/>
-          </RequiredProperties>
-        </ArrayListDomain>
-        <Documentation>Point array: dimension of the CAD entity of each node (0 vertex, 1 curve,
-          2 surface, 3 volume).</Documentation>
-      </StringVectorProperty>
+      <IntVectorProperty name="SmoothCurves" label="Smooth Curves" command="SetSmoothCurves"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Stage 1: move the nodes on CAD curves along their curve (parameter t).
+          Switch it off to keep the feature edges where the mesher put them.</Documentation>
+      </IntVectorProperty>
 
-      <StringVectorProperty name="CADEntityTag" label="CAD Entity Tag"
-                            command="SetInputArrayToProcess" number_of_elements="5"
-                            element_types="0 0 0 0 2" default_values_delimiter=";"
-                            default_values="1;0;0;0;CADEntityTag" animateable="0">
-        <ArrayListDomain name="array_list" input_domain_name="input_array">
-          <RequiredProperties>
-            <Property name="Input" function="Input"/>
-          </RequiredProperties>
-        </ArrayListDomain>
-        <Documentation>Point array: 1-based index of the node's entity in TopExp::MapShapes of its
-          dimension.</Documentation>
-      </StringVectorProperty>
+      <IntVectorProperty name="SmoothSurfaces" label="Smooth Surfaces" command="SetSmoothSurfaces"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Stage 2: move the nodes on CAD surfaces on their surface (parameters u,
+          v). With Smooth Curves and Smooth Surfaces off the filter is the classic fixed-boundary
+          smoother.</Documentation>
+      </IntVectorProperty>
 
-      <StringVectorProperty name="CADParametricCoordinates" label="CAD Parametric Coordinates"
-                            command="SetInputArrayToProcess" number_of_elements="5"
-                            element_types="0 0 0 0 2" default_values_delimiter=";"
-                            default_values="2;0;0;0;CADParametricCoordinates" animateable="0">
-        <ArrayListDomain name="array_list" input_domain_name="input_array">
-          <RequiredProperties>
-            <Property name="Input" function="Input"/>
-          </RequiredProperties>
-        </ArrayListDomain>
-        <Documentation>Point array with 2 components: (t, 0) on a curve, (u, v) on a surface. When
-          the input has no such array the parameters are computed by projection (with a
-          warning).</Documentation>
-      </StringVectorProperty>
+      <IntVectorProperty name="SmoothVolume" label="Smooth Volume" command="SetSmoothVolume"
+                         number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Stage 3: move the interior nodes freely in xyz (the nodes inside the face
+          of a planar 2D mesh belong to this stage too).</Documentation>
+      </IntVectorProperty>
 
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1"
                             default_values="0.01">
-        <DoubleRangeDomain name="range" min="1e-12" max="1"/>
-        <Documentation>Sweeps stop when the largest node displacement of a sweep, relative to the
-          node's local element size, is below this value.</Documentation>
+        <!-- A minimum only: a number entry, not a slider over twelve decades. -->
+        <DoubleRangeDomain name="range" min="1e-12"/>
+        <Documentation>Stop when the largest node displacement of a sweep, relative to the
+          node's local element size, is below this value (1e-12 to 1; larger values are
+          clamped to 1). 1e-2 is enough for untangling; 1e-4 polishes the quality.</Documentation>
       </DoubleVectorProperty>
 
       <IntVectorProperty name="MaximumSweeps" label="Maximum Sweeps" command="SetMaximumSweeps"
-                         number_of_elements="1" default_values="100">
-        <IntRangeDomain name="range" min="0" max="10000"/>
-        <Documentation>Upper bound on the number of hierarchical sweeps.</Documentation>
+                         number_of_elements="1" default_values="100" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Upper bound on the number of hierarchical sweeps (0 to 1000000; 0 only
+          measures the input).</Documentation>
       </IntVectorProperty>
 
       <IntVectorProperty name="AutomaticDelta" label="Automatic Delta" command="SetAutomaticDelta"
-                         number_of_elements="1" default_values="1">
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
         <Documentation>Choose the regularization parameter delta of h(sigma) from the mesh at
           every sweep: negligible on a valid mesh, larger when elements are inverted.</Documentation>
       </IntVectorProperty>
 
       <DoubleVectorProperty name="Delta" command="SetDelta" number_of_elements="1"
-                            default_values="0.001">
+                            default_values="0.001" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
@@ -109,28 +102,52 @@
           measure; too small a delta gives no gradient through inverted elements.</Documentation>
       </DoubleVectorProperty>
 
-      <IntVectorProperty name="SmoothCurves" label="Smooth Curve Nodes" command="SetSmoothCurves"
-                         number_of_elements="1" default_values="1">
-        <BooleanDomain name="bool"/>
-        <Documentation>Move nodes along their CAD curves (parameter t).</Documentation>
-      </IntVectorProperty>
+      <StringVectorProperty name="CADEntityDimension" label="CAD Entity Dimension"
+                            command="SetInputArrayToProcess" number_of_elements="5"
+                            element_types="0 0 0 0 2" default_values_delimiter=";"
+                            default_values="0;0;0;0;CADEntityDimension" animateable="0"
+                            panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="one_component_point_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>Point array (one component, integer values): dimension of the CAD entity
+          of each node (0 vertex, 1 curve, 2 surface, 3 volume).</Documentation>
+      </StringVectorProperty>
 
-      <IntVectorProperty name="SmoothSurfaces" label="Smooth Surface Nodes"
-                         command="SetSmoothSurfaces" number_of_elements="1" default_values="1">
-        <BooleanDomain name="bool"/>
-        <Documentation>Move nodes on their CAD surfaces (parameters u, v). With curves and surfaces
-          off this is the classic fixed-boundary smoother.</Documentation>
-      </IntVectorProperty>
+      <StringVectorProperty name="CADEntityTag" label="CAD Entity Tag"
+                            command="SetInputArrayToProcess" number_of_elements="5"
+                            element_types="0 0 0 0 2" default_values_delimiter=";"
+                            default_values="1;0;0;0;CADEntityTag" animateable="0"
+                            panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="one_component_point_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>Point array (one component, integer values): 1-based index of the node's
+          entity in TopExp::MapShapes of its dimension.</Documentation>
+      </StringVectorProperty>
 
-      <IntVectorProperty name="SmoothVolume" label="Smooth Interior Nodes" command="SetSmoothVolume"
-                         number_of_elements="1" default_values="1">
-        <BooleanDomain name="bool"/>
-        <Documentation>Move interior nodes in xyz.</Documentation>
-      </IntVectorProperty>
+      <StringVectorProperty name="CADParametricCoordinates" label="CAD Parametric Coordinates"
+                            command="SetInputArrayToProcess" number_of_elements="5"
+                            element_types="0 0 0 0 2" default_values_delimiter=";"
+                            default_values="2;0;0;0;CADParametricCoordinates" animateable="0"
+                            panel_visibility="advanced">
+        <ArrayListDomain name="array_list" input_domain_name="two_component_point_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>Point array with 2 components: (t, 0) on a curve, (u, v) on a surface. When
+          the input has no such array the parameters are computed by projection (with a
+          warning).</Documentation>
+      </StringVectorProperty>
 
       <IntVectorProperty name="ReprojectInvalidParameters" label="Reproject Invalid Parameters"
                          command="SetReprojectInvalidParameters" number_of_elements="1"
-                         default_values="0">
+                         default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
         <Documentation>When a node's parameters do not evaluate to its position on its CAD entity:
           off fails with a message naming the node, on recomputes them by projection.</Documentation>
@@ -139,33 +156,42 @@
       <IntVectorProperty name="NumberOfThreads" label="Number Of Threads"
                          command="SetNumberOfThreads" number_of_elements="1" default_values="0"
                          panel_visibility="advanced">
-        <IntRangeDomain name="range" min="0" max="1024"/>
-        <Documentation>Threads used by the smoother; 0 uses every core. The result does not depend
-          on it (nodes are visited colour by colour, no two nodes of a colour sharing a cell).
-          Lower it when several server processes share a machine.</Documentation>
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Threads used by the smoother (0 to 1024; 0 uses every core). The result
+          does not depend on it (nodes are visited colour by colour, no two nodes of a colour
+          sharing a cell). Lower it when several server processes share a machine.</Documentation>
       </IntVectorProperty>
 
-      <PropertyGroup label="CAD Classification">
+      <PropertyGroup label="CAD Model">
         <Property name="CADFileName"/>
+      </PropertyGroup>
+      <PropertyGroup label="Stages">
+        <Property name="SmoothCurves"/>
+        <Property name="SmoothSurfaces"/>
+        <Property name="SmoothVolume"/>
+      </PropertyGroup>
+      <PropertyGroup label="Convergence">
+        <Property name="Tolerance"/>
+        <Property name="MaximumSweeps"/>
+        <Property name="AutomaticDelta"/>
+        <Property name="Delta"/>
+      </PropertyGroup>
+      <PropertyGroup label="CAD Classification" panel_visibility="advanced">
         <Property name="CADEntityDimension"/>
         <Property name="CADEntityTag"/>
         <Property name="CADParametricCoordinates"/>
         <Property name="ReprojectInvalidParameters"/>
       </PropertyGroup>
-      <PropertyGroup label="Optimization">
-        <Property name="Tolerance"/>
-        <Property name="MaximumSweeps"/>
-        <Property name="AutomaticDelta"/>
-        <Property name="Delta"/>
-        <Property name="SmoothCurves"/>
-        <Property name="SmoothSurfaces"/>
-        <Property name="SmoothVolume"/>
+      <PropertyGroup label="Performance" panel_visibility="advanced">
+        <Property name="NumberOfThreads"/>
       </PropertyGroup>
 
       <OutputPort name="Smoothed Mesh" index="0"/>
       <OutputPort name="Convergence History" index="1"/>
       <Hints>
         <ShowInMenu category="Mesh Quality"/>
+        <!-- The history is a curve per sweep: a line chart, not a spreadsheet. -->
+        <View type="XYChartView" port="1"/>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -54,10 +54,10 @@ settings = {
     "MaximumSweeps": 300,
     "AutomaticDelta": 1,
     "Delta": 2e-3,
-    # paraview.simple names properties after their labels ("Smooth Curve Nodes").
-    "SmoothCurveNodes": 1,
-    "SmoothSurfaceNodes": 1,
-    "SmoothInteriorNodes": 1,
+    # paraview.simple names properties after their labels, which match the C++ setters.
+    "SmoothCurves": 1,
+    "SmoothSurfaces": 1,
+    "SmoothVolume": 1,
     "ReprojectInvalidParameters": 0,
     "NumberOfThreads": 2,
 }
@@ -114,15 +114,15 @@ check(sweeps is not None and int(sweeps[0]) == rows - 1, "SmootherSweeps = histo
 check(sweeps is not None and int(sweeps[0]) <= 300, "MaximumSweeps bounds the sweeps")
 
 # Fixed boundary through the proxy switches: curve nodes stay where they were read.
-smoother.SmoothCurveNodes = 0
-smoother.SmoothSurfaceNodes = 0
+smoother.SmoothCurves = 0
+smoother.SmoothSurfaces = 0
 smoother.UpdatePipeline()
 fixed = dsa.WrapDataObject(servermanager.Fetch(smoother))
 fixed_moved = numpy.linalg.norm(numpy.array(fixed.Points) - read_points, axis=1)
 check(numpy.all(fixed_moved[dimension <= 1] == 0.0), "fixed boundary keeps every boundary node")
 check(numpy.any(fixed_moved[dimension == 2] > 0.0), "fixed boundary moves the interior")
-smoother.SmoothCurveNodes = 1
-smoother.SmoothSurfaceNodes = 1
+smoother.SmoothCurves = 1
+smoother.SmoothSurfaces = 1
 
 # No sweep: the points are the input's.
 smoother.MaximumSweeps = 0
