@@ -1,5 +1,7 @@
 #include "hcsGridConversion.h"
 
+#include <vtkCellData.h>
+#include <vtkCellType.h>
 #include <vtkCellTypes.h>
 #include <vtkDataArray.h>
 #include <vtkIdList.h>
@@ -13,10 +15,32 @@
 namespace hcs
 {
 
+namespace
+{
+// A Lagrange cell of the same order in every direction (VTK's HigherOrderDegrees cell array,
+// when present, may give a tensor-product cell one order per direction).
+bool IsotropicOrder(vtkDataArray* degrees, vtkIdType c, int dimension)
+{
+  if (!degrees || degrees->GetNumberOfComponents() < dimension)
+  {
+    return true;
+  }
+  for (int k = 1; k < dimension; ++k)
+  {
+    if (degrees->GetComponent(c, k) != degrees->GetComponent(c, 0))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
 GridCells ExtractCells(vtkUnstructuredGrid* grid, int dimension)
 {
   GridCells cells;
   const vtkIdType n = grid->GetNumberOfCells();
+  vtkDataArray* degrees = grid->GetCellData()->GetArray("HigherOrderDegrees");
   cells.Types.reserve(static_cast<std::size_t>(n));
   cells.CellIds.reserve(static_cast<std::size_t>(n));
   cells.Offsets.reserve(static_cast<std::size_t>(n) + 1);
@@ -25,7 +49,8 @@ GridCells ExtractCells(vtkUnstructuredGrid* grid, int dimension)
   {
     const int vtkType = grid->GetCellType(c);
     ElementType type;
-    if (!ElementTypeFromVTKCellType(vtkType, type))
+    const bool lagrange = LagrangeElementTypeFromVTKCellType(vtkType, type);
+    if (!lagrange && !ElementTypeFromVTKCellType(vtkType, type))
     {
       // Vertices and lines are no elements of the objective: carried along, not reported.
       const int cellDimension = vtkCellTypes::GetDimension(static_cast<unsigned char>(vtkType));
@@ -45,7 +70,10 @@ GridCells ExtractCells(vtkUnstructuredGrid* grid, int dimension)
       continue;
     }
     grid->GetCellPoints(c, ids);
-    if (ids->GetNumberOfIds() != ElementNodeCount(type))
+    const bool complete = lagrange ? CellOrder(type, ids->GetNumberOfIds()) > 0 &&
+                                       IsotropicOrder(degrees, c, ElementDimension(type))
+                                   : ids->GetNumberOfIds() == ElementNodeCount(type);
+    if (!complete)
     {
       ++cells.Unsupported[vtkType];
       continue;
@@ -83,13 +111,35 @@ int HighestCellDimension(vtkUnstructuredGrid* grid)
   return highest;
 }
 
+namespace
+{
+// VTK 9.2's vtkCellTypes::GetClassNameFromTypeId swaps the names of types 69 and 70 (and of the
+// Bezier 76 and 77): it calls VTK_LAGRANGE_TRIANGLE "vtkLagrangeQuadrilateral".
+const char* CellClassName(int type)
+{
+  switch (type)
+  {
+    case VTK_LAGRANGE_TRIANGLE:
+      return "vtkLagrangeTriangle";
+    case VTK_LAGRANGE_QUADRILATERAL:
+      return "vtkLagrangeQuadrilateral";
+    case VTK_BEZIER_TRIANGLE:
+      return "vtkBezierTriangle";
+    case VTK_BEZIER_QUADRILATERAL:
+      return "vtkBezierQuadrilateral";
+    default:
+      return vtkCellTypes::GetClassNameFromTypeId(type);
+  }
+}
+} // namespace
+
 std::string DescribeUnsupportedCells(const GridCells& cells)
 {
   std::ostringstream out;
   const char* separator = "";
   for (const auto& [type, count] : cells.Unsupported)
   {
-    const char* name = vtkCellTypes::GetClassNameFromTypeId(type);
+    const char* name = CellClassName(type);
     out << separator << count << ' ' << (name ? name : "unknown") << " (type " << type << ')';
     separator = ", ";
   }

@@ -17,7 +17,9 @@ class vtkUnstructuredGrid;
 namespace hcs
 {
 
-/// The supported cells of a grid as CSR arrays, with the grid cell each one came from.
+/// The supported cells of a grid as CSR arrays, with the grid cell each one came from. The
+/// number of nodes of a cell gives its order (hcs::CellOrder): linear cells, or VTK Lagrange
+/// cells of order 2..MaximumLagrangeOrder with the same order in every direction.
 struct GridCells
 {
   std::vector<ElementType> Types;
@@ -32,7 +34,10 @@ struct GridCells
   long long InvalidPointIds = 0;
 };
 
-/// Gathers the linear triangles, quads, tetrahedra, hexahedra, wedges and pyramids of `grid`.
+/// Gathers the linear triangles, quads, tetrahedra, hexahedra, wedges and pyramids of `grid`,
+/// and its Lagrange triangles, quadrilaterals, tetrahedra, hexahedra and wedges (VTK node
+/// order, orders 2..MaximumLagrangeOrder; a cell whose point count is no complete element, or
+/// whose HigherOrderDegrees cell array gives different orders per direction, is unsupported).
 /// With dimension 2 or 3 only cells of that dimension are gathered (the others are counted in
 /// OtherDimension; unsupported cells of any dimension land in Unsupported); with 0 all are.
 GridCells ExtractCells(vtkUnstructuredGrid* grid, int dimension = 0);

@@ -7,11 +7,15 @@
  *  - `Distortion` (double): eta_e, the L2 norm of the point-wise distortion over the ideal
  *    element (Eq. 4); +inf when inverted and Delta = 0, the regularized value when Delta > 0,
  *  - `Inverted` (unsigned char): 1 when the Jacobian determinant is not positive at a corner or
- *    quadrature point,
- *  - `MinimumScaledJacobian` (double): the smallest corner scaled Jacobian.
- * Linear triangles, quadrilaterals, tetrahedra, hexahedra, wedges and pyramids are supported;
- * other cells get NaN (Inverted 0) and one warning naming their types. 2D cells are measured in
- * the plane of the 2D part of the mesh.
+ *    quadrature point (Lagrange cells: at a quadrature point or node),
+ *  - `MinimumScaledJacobian` (double): the smallest corner scaled Jacobian (Lagrange cells: the
+ *    smallest scaled Jacobian at the nodes).
+ * Linear triangles, quadrilaterals, tetrahedra, hexahedra, wedges and pyramids are supported,
+ * and Lagrange triangles, quadrilaterals, tetrahedra, hexahedra and wedges of orders 2 to 6
+ * (VTK_LAGRANGE_*: the curved element is measured against the straight-sided ideal of its
+ * family, with a quadrature exact for its Jacobian determinant); other cells get NaN
+ * (Inverted 0) and one warning naming their types. 2D cells are measured in the plane of the 2D
+ * part of the mesh.
  *
  * Field data: one array per cell type present plus `AllCells`, named `<Type>QualityStatistics`
  * (for example `TetrahedronQualityStatistics`), 7 components Count, Inverted, Minimum, Maximum,

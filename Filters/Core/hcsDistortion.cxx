@@ -84,6 +84,11 @@ double MinimumDeterminantImpl(const ReferenceElement& ref, const double* X)
   {
     minimum = std::min(minimum, CornerJacobian<N>(ref, X, k).determinant());
   }
+  // Lagrange elements: the nodes too (linear elements have no sample points).
+  for (int s = 0; s < ref.NumberOfSamplePoints(); ++s)
+  {
+    minimum = std::min(minimum, SampleJacobian<N>(ref, X, s).determinant());
+  }
   return minimum;
 }
 
@@ -105,6 +110,25 @@ double MinimumScaledJacobianImpl(const ReferenceElement& ref, const double* X)
     // A collapsed edge gives 0 (degenerate), not NaN.
     const double scaled = lengths > 0.0 ? E.determinant() / lengths : 0.0;
     minimum = std::min(minimum, scaled / frame.IdealScaledJacobian);
+  }
+  // Lagrange elements: at every node, the tangent vectors along the corner frames' edge
+  // directions, S E_ideal (the frame's edges themselves for a straight-sided element).
+  for (int s = 0; s < ref.NumberOfSamplePoints(); ++s)
+  {
+    const Eigen::Matrix<double, N, N> S = SampleJacobian<N>(ref, X, s);
+    for (int k = 0; k < ref.NumberOfSampleFrames(); ++k)
+    {
+      const Eigen::Map<const Eigen::Matrix<double, N, N, Eigen::RowMajor>> edges(
+        ref.SampleFrameEdges(k));
+      const Eigen::Matrix<double, N, N> E = S * edges;
+      double lengths = 1.0;
+      for (int j = 0; j < N; ++j)
+      {
+        lengths *= E.col(j).norm();
+      }
+      const double scaled = lengths > 0.0 ? E.determinant() / lengths : 0.0;
+      minimum = std::min(minimum, scaled / ref.SampleFrameIdealScaledJacobian(k));
+    }
   }
   return minimum;
 }

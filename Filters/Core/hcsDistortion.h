@@ -66,6 +66,10 @@ Eigen::Matrix<double, N, N> QuadratureJacobian(const ReferenceElement& ref, cons
 template<int N>
 Eigen::Matrix<double, N, N> CornerJacobian(const ReferenceElement& ref, const double* X, int k);
 
+/// S at sample point s of a Lagrange element (its node s, see NumberOfSamplePoints).
+template<int N>
+Eigen::Matrix<double, N, N> SampleJacobian(const ReferenceElement& ref, const double* X, int s);
+
 // ---- element level: the API the smoother calls ---------------------------------------------
 
 /// X: node coordinates of one element, node-major, ElementDimension(type) doubles per node
@@ -90,12 +94,15 @@ struct ElementQuality
   double Distortion;
   /// 1 / eta_e in [0, 1]; 0 for an inverted element.
   double Quality;
-  /// Non-positive det S at some quadrature point or corner (see CornerFrame).
+  /// Non-positive det S at some quadrature point or corner (see CornerFrame), or, for a
+  /// Lagrange element, at some quadrature point or node.
   bool Inverted;
   /// Minimum over corner frames of det(E) / prod |E columns|, divided by the same value of the
   /// ideal element: 1 for the ideal, negative at an inverted corner. For tetrahedra this is
   /// Verdict's tet scaled Jacobian; for quadrilaterals and hexahedra Verdict's corner scaled
-  /// Jacobian (Verdict's hex metric additionally checks the centre).
+  /// Jacobian (Verdict's hex metric additionally checks the centre). For a Lagrange element:
+  /// the same ratio for the tangent vectors along the corner frames' edge directions at every
+  /// node (equal to the linear element's for a straight-sided element).
   double MinimumScaledJacobian;
   /// ElementMinimumDeterminant().
   double MinimumDeterminant;
@@ -110,7 +117,8 @@ ElementQuality EvaluateElementQuality(const ReferenceElement& ref, const double*
 /// elements. Units of delta: those of det S.
 double ElementDistortion(const ReferenceElement& ref, const double* X, double delta);
 
-/// Minimum of det S over the quadrature points and the corner frames, in units of det S
+/// Minimum of det S over the quadrature points and the corner frames (Lagrange elements: the
+/// quadrature points and the nodes), in units of det S
 /// (length^n: physical measure per unit ideal measure; for an ideal-shaped element of measure
 /// V it is V). Compare it with ElementMeasure() for a scale-free value; feed the mesh minimum
 /// to AutomaticDelta() together with a reference determinant.
@@ -276,6 +284,23 @@ inline Eigen::Matrix<double, N, N> QuadratureJacobian(const ReferenceElement& re
   int q)
 {
   const double* B = ref.IdealGradients(q);
+  const int nodes = ref.NumberOfNodes();
+  Eigen::Matrix<double, N, N> S = Eigen::Matrix<double, N, N>::Zero();
+  for (int i = 0; i < nodes; ++i)
+  {
+    const Eigen::Map<const Eigen::Matrix<double, N, 1>> x(X + i * N);
+    const Eigen::Map<const Eigen::Matrix<double, 1, N>> b(B + i * N);
+    S.noalias() += x * b;
+  }
+  return S;
+}
+
+template<int N>
+inline Eigen::Matrix<double, N, N> SampleJacobian(const ReferenceElement& ref,
+  const double* X,
+  int s)
+{
+  const double* B = ref.SampleIdealGradients(s);
   const int nodes = ref.NumberOfNodes();
   Eigen::Matrix<double, N, N> S = Eigen::Matrix<double, N, N>::Zero();
   for (int i = 0; i < nodes; ++i)

@@ -7,12 +7,18 @@
 namespace hcs
 {
 
+const ReferenceElement& CellReferenceElement(const MeshView& mesh, long long c)
+{
+  const ElementType type = mesh.Types[c];
+  return ReferenceElement::Get(type, CellOrder(type, mesh.Offsets[c + 1] - mesh.Offsets[c]));
+}
+
 void GatherCellCoordinates(const MeshView& mesh, long long c, double* X)
 {
   const ElementType type = mesh.Types[c];
   const int dim = ElementDimension(type);
   const long long begin = mesh.Offsets[c];
-  const int nodes = ElementNodeCount(type);
+  const int nodes = static_cast<int>(mesh.Offsets[c + 1] - begin);
   for (int i = 0; i < nodes; ++i)
   {
     const double* p = mesh.Points + 3 * mesh.Connectivity[begin + i];
@@ -36,17 +42,20 @@ void GatherCellCoordinates(const MeshView& mesh, long long c, double* X)
   }
   if (dim == 2 && mesh.PerCellPlanarFrames)
   {
+    // The polygon of the corners (the first nodes of a Lagrange cell too).
     const double* vertices[4] = { X, X + 3, X + 6, X + 9 };
-    const Eigen::Vector3d area = PolygonVectorArea(vertices, nodes);
+    const Eigen::Vector3d area = PolygonVectorArea(vertices, ElementNodeCount(type));
     const PlanarFrame frame =
       area.norm() > 0.0 ? PlanarFrame::FromNormal(area, Eigen::Map<const Eigen::Vector3d>(X))
                         : PlanarFrame();
-    double projected[8];
+    // In place: node i is read (X + 3i) before X + 2i, X + 2i + 1 < X + 3(i + 1) are written.
     for (int i = 0; i < nodes; ++i)
     {
-      frame.Project(X + 3 * i, projected + 2 * i);
+      double projected[2];
+      frame.Project(X + 3 * i, projected);
+      X[2 * i] = projected[0];
+      X[2 * i + 1] = projected[1];
     }
-    std::copy(projected, projected + 2 * nodes, X);
   }
 }
 
@@ -112,7 +121,13 @@ MeshQuality EvaluateMeshQuality(const MeshView& mesh, double delta)
   result.Inverted.resize(n);
   result.MinimumScaledJacobian.resize(n);
   result.MinimumDeterminant.resize(n);
-  double X[3 * 8];
+  long long largest = 8;
+  for (long long c = 0; c < n; ++c)
+  {
+    largest = std::max(largest, mesh.Offsets[c + 1] - mesh.Offsets[c]);
+  }
+  std::vector<double> coordinates(static_cast<std::size_t>(3 * largest));
+  double* X = coordinates.data();
   // Per-type gathering for the statistics.
   std::array<std::vector<double>, NumberOfElementTypes> q, sj;
   std::array<std::vector<unsigned char>, NumberOfElementTypes> inv;
@@ -120,10 +135,11 @@ MeshQuality EvaluateMeshQuality(const MeshView& mesh, double delta)
   {
     const ElementType type = mesh.Types[c];
     GatherCellCoordinates(mesh, c, X);
-    const ElementQuality quality = EvaluateElementQuality(ReferenceElement::Get(type), X);
+    const ReferenceElement& ref = CellReferenceElement(mesh, c);
+    const ElementQuality quality = EvaluateElementQuality(ref, X);
     if (delta > 0.0)
     {
-      result.Distortion[c] = ElementDistortion(ReferenceElement::Get(type), X, delta);
+      result.Distortion[c] = ElementDistortion(ref, X, delta);
       result.Quality[c] = quality.Inverted ? 0.0 : 1.0 / result.Distortion[c];
     }
     else

@@ -15,8 +15,9 @@ namespace hcs
 
 /// A mesh as flat arrays. Cell c has type Types[c] and nodes
 /// Connectivity[Offsets[c] .. Offsets[c + 1]) (Offsets has NumberOfCells + 1 entries) in VTK
-/// order; Points holds 3 doubles per point. 2D cells are evaluated in Frame (see
-/// hcsPlanarFrame.h); Frame is ignored for 3D cells.
+/// order; Points holds 3 doubles per point. The number of nodes gives the cell's order
+/// (CellOrder: linear cells, or complete Lagrange cells of order 2..MaximumLagrangeOrder).
+/// 2D cells are evaluated in Frame (see hcsPlanarFrame.h); Frame is ignored for 3D cells.
 struct MeshView
 {
   const ElementType* Types = nullptr;
@@ -80,8 +81,12 @@ bool ComputeMeshPlanarFrame(const MeshView& mesh, PlanarFrame& frame);
 double MaximumPlaneDistance(const MeshView& mesh, const PlanarFrame& frame);
 
 /// Gathers the coordinates of cell c into X (ElementDimension doubles per node, projected into
-/// mesh.Frame, or the cell's own frame, for 2D cells). X must hold 3 * ElementNodeCount(type)
-/// doubles (2D cells use the first 2 * ElementNodeCount).
+/// mesh.Frame, or the cell's own frame, for 2D cells). X must hold 3 doubles per node of the
+/// cell (2D cells use the first 2 per node).
 void GatherCellCoordinates(const MeshView& mesh, long long c, double* X);
+
+/// The reference element of cell c (its family and the order its node count gives). The cell
+/// must have a valid node count (see CellOrder).
+const ReferenceElement& CellReferenceElement(const MeshView& mesh, long long c);
 
 } // namespace hcs

@@ -1,12 +1,15 @@
 #include "hcsReferenceElement.h"
 
+#include "hcsLagrangeBasis.h"
 #include "hcsQuadrature.h"
 
 #include <Eigen/Dense>
 
 #include <array>
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
+#include <string>
 
 namespace hcs
 {
@@ -104,10 +107,44 @@ std::vector<std::array<int, 4>> CornerTopology(ElementType type)
   return {};
 }
 
+// The straight-sided ideal of a Lagrange element: the linear ideal element's map (affine for
+// every family but the pyramid) evaluated at the master nodes.
+std::vector<double> StraightIdealNodes(ElementType type, const std::vector<double>& masterNodes)
+{
+  const ReferenceElement& linear = ReferenceElement::Get(type);
+  const int dim = linear.Dimension();
+  const int corners = linear.NumberOfNodes();
+  std::vector<double> ideal;
+  std::vector<double> N(static_cast<std::size_t>(corners));
+  for (std::size_t n = 0; n < masterNodes.size() / static_cast<std::size_t>(dim); ++n)
+  {
+    linear.EvaluateShapeFunctions(
+      &masterNodes[n * static_cast<std::size_t>(dim)], N.data(), nullptr);
+    for (int c = 0; c < dim; ++c)
+    {
+      double y = 0.0;
+      for (int i = 0; i < corners; ++i)
+      {
+        y += N[static_cast<std::size_t>(i)] * linear.IdealNodes()[i * dim + c];
+      }
+      ideal.push_back(y);
+    }
+  }
+  return ideal;
+}
+
 } // namespace
+
+ReferenceElement::~ReferenceElement() = default;
+ReferenceElement::ReferenceElement(ReferenceElement&&) noexcept = default;
 
 void ReferenceElement::EvaluateShapeFunctions(const double* xi, double* N, double* dN) const
 {
+  if (Basis_)
+  {
+    Basis_->Evaluate(xi, N, dN);
+    return;
+  }
   const double r = xi[0];
   const double s = xi[1];
   const double t = Dimension_ == 3 ? xi[2] : 0.0;
@@ -216,15 +253,35 @@ void ReferenceElement::EvaluateShapeFunctions(const double* xi, double* N, doubl
   }
 }
 
-ReferenceElement::ReferenceElement(ElementType type)
+ReferenceElement::ReferenceElement(ElementType type, int order)
   : Type_(type)
+  , Order_(order)
   , Dimension_(ElementDimension(type))
-  , NumberOfNodes_(ElementNodeCount(type))
+  , NumberOfNodes_(LagrangeNodeCount(type, order))
 {
+  if (NumberOfNodes_ == 0)
+  {
+    throw std::invalid_argument("ReferenceElement: no " + std::string(ElementTypeName(type)) +
+                                " of order " + std::to_string(order));
+  }
   const int dim = Dimension_;
   const int nodes = NumberOfNodes_;
-  MasterNodes_ = MasterNodeCoordinates(type);
-  const QuadratureRule rule = DefaultQuadrature(type);
+  QuadratureRule rule;
+  if (order == 1)
+  {
+    MasterNodes_ = MasterNodeCoordinates(type);
+    rule = DefaultQuadrature(type);
+  }
+  else
+  {
+    Basis_ = std::make_unique<LagrangeBasis>(type, order);
+    MasterNodes_.resize(static_cast<std::size_t>(nodes * dim));
+    for (int n = 0; n < nodes; ++n)
+    {
+      Basis_->MasterNode(n, &MasterNodes_[static_cast<std::size_t>(n * dim)]);
+    }
+    rule = LagrangeQuadrature(type, order);
+  }
   NumberOfQuadraturePoints_ = rule.NumberOfPoints();
   QuadraturePoints_ = rule.Points;
 
@@ -249,7 +306,8 @@ ReferenceElement::ReferenceElement(ElementType type)
   };
 
   // Scale the regular element to unit measure (the rules integrate |det D(phi_I)| exactly).
-  std::vector<double> ideal = RawIdealNodes(type);
+  std::vector<double> ideal =
+    order == 1 ? RawIdealNodes(type) : StraightIdealNodes(type, MasterNodes_);
   double measure = 0.0;
   for (int q = 0; q < NumberOfQuadraturePoints_; ++q)
   {
@@ -302,6 +360,11 @@ ReferenceElement::ReferenceElement(ElementType type)
     w /= weightSum;
   }
 
+  if (order > 1)
+  {
+    BuildSamples();
+    return;
+  }
   for (const auto& topology : CornerTopology(type))
   {
     CornerFrame frame;
@@ -344,6 +407,89 @@ ReferenceElement::ReferenceElement(ElementType type)
     frame.IdealScaledJacobian = E.determinant() / lengths;
     CornerFrames_.push_back(frame);
   }
+}
+
+void ReferenceElement::BuildSamples()
+{
+  const int dim = Dimension_;
+  const int nodes = NumberOfNodes_;
+  NumberOfSamplePoints_ = nodes;
+  // D(phi_I) is constant (the straight-sided ideal is affine): take it at the first quadrature
+  // point, where IdealInverseJacobians_ holds its inverse.
+  Eigen::MatrixXd Jinv(dim, dim);
+  for (int r = 0; r < dim; ++r)
+  {
+    for (int c = 0; c < dim; ++c)
+    {
+      Jinv(r, c) = IdealInverseJacobians_[static_cast<std::size_t>(r * dim + c)];
+    }
+  }
+  const Eigen::MatrixXd J = Jinv.inverse();
+  for (int r = 0; r < dim; ++r)
+  {
+    for (int c = 0; c < dim; ++c)
+    {
+      IdealJacobian_.push_back(J(r, c)); // row-major
+    }
+  }
+  // The linear element's corner frames as ideal edge matrices (inverse of IdealEdgeInverse).
+  const ReferenceElement& linear = Get(Type_);
+  for (int k = 0; k < linear.NumberOfCornerFrames(); ++k)
+  {
+    const CornerFrame& frame = linear.GetCornerFrame(k);
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+      inverse(frame.IdealEdgeInverse, dim, dim);
+    const Eigen::MatrixXd E = inverse.inverse();
+    for (int r = 0; r < dim; ++r)
+    {
+      for (int c = 0; c < dim; ++c)
+      {
+        SampleFrameEdges_.push_back(E(r, c));
+      }
+    }
+    SampleFrameIdealScaled_.push_back(frame.IdealScaledJacobian);
+  }
+  std::vector<double> dN(static_cast<std::size_t>(nodes * dim));
+  for (int s = 0; s < nodes; ++s)
+  {
+    EvaluateShapeFunctions(&MasterNodes_[static_cast<std::size_t>(s * dim)], nullptr, dN.data());
+    for (int i = 0; i < nodes; ++i)
+    {
+      for (int c = 0; c < dim; ++c)
+      {
+        double b = 0.0;
+        for (int k = 0; k < dim; ++k)
+        {
+          b += Jinv(k, c) * dN[static_cast<std::size_t>(i * dim + k)];
+        }
+        SampleIdealGradients_.push_back(b);
+      }
+    }
+  }
+}
+
+const ReferenceElement& ReferenceElement::Get(ElementType type, int order)
+{
+  if (order == 1)
+  {
+    return Get(type);
+  }
+  if (order < 2 || order > MaximumLagrangeOrder || type == ElementType::Pyramid)
+  {
+    throw std::invalid_argument("ReferenceElement::Get: no " + std::string(ElementTypeName(type)) +
+                                " of order " + std::to_string(order));
+  }
+  // Built on first use: a linear-only run never pays for the high-order tables.
+  static std::array<std::array<std::unique_ptr<ReferenceElement>, MaximumLagrangeOrder + 1>,
+    NumberOfElementTypes>
+    elements;
+  static std::array<std::array<std::once_flag, MaximumLagrangeOrder + 1>, NumberOfElementTypes>
+    built;
+  const auto t = static_cast<std::size_t>(type);
+  const auto p = static_cast<std::size_t>(order);
+  std::call_once(
+    built[t][p], [&]() { elements[t][p] = std::make_unique<ReferenceElement>(type, order); });
+  return *elements[t][p];
 }
 
 const ReferenceElement& ReferenceElement::Get(ElementType type)

@@ -6,8 +6,8 @@
 // D(phi_P) = sum_i x_i (grad_xi N_i)^T, we get S = sum_i x_i b_i^T where
 // b_i = D(phi_I)^-T grad_xi N_i is the gradient of N_i with respect to the ideal coordinates.
 // Storing b_i per quadrature point makes the hot loop a single small matrix product and keeps
-// one code path for every element type, including high-order Lagrange elements later (they
-// only need more nodes and more quadrature points here).
+// one code path for every element type and order: a Lagrange element of order p >= 2 only has
+// more nodes (hcsLagrangeBasis.h) and more quadrature points (LagrangeQuadrature).
 //
 // Conventions (documented in Documentation/theory-distortion.md):
 // - Node order is VTK's for every type. Master coordinates are VTK's parametric coordinates
@@ -21,10 +21,17 @@
 //   W_q = w_q |det D(phi_I)(xi_q)| normalised so that sum_q W_q = 1 exactly. Hence integrals
 //   over the ideal element are plain weighted sums, ||1||_e = 1, and det S at a point equals
 //   the ratio (physical measure)/(ideal measure) there, i.e. it has units of length^n.
+// - Order p >= 2: the ideal element is the straight-sided ideal of its family (the linear
+//   ideal's map evaluated at the Lagrange nodes), so D(phi_I) is the linear ideal's, and S is
+//   the curved element's Jacobian per unit ideal length. Such elements have no corner frames
+//   (chords between vertices say nothing about a curved element); instead the Jacobian is also
+//   sampled at every node (SampleIdealGradients), where the inversion test and the minimum
+//   scaled Jacobian (along the linear corner frames' directions) look at it.
 #pragma once
 
 #include "hcsElementType.h"
 
+#include <memory>
 #include <vector>
 
 namespace hcs
@@ -47,14 +54,23 @@ struct CornerFrame
   double IdealScaledJacobian = 1.0;
 };
 
+class LagrangeBasis;
+
 class ReferenceElement
 {
 public:
   /// The shared, immutable reference element of a type with its default quadrature rule.
   /// Thread-safe (function-local static initialisation).
   static const ReferenceElement& Get(ElementType type);
+  /// The shared reference element of a family and order (order 1: Get(type); order >= 2: the
+  /// Lagrange element with LagrangeQuadrature, built on first use). Thread-safe. Throws
+  /// std::invalid_argument for an order outside 1..MaximumLagrangeOrder or a high-order
+  /// pyramid.
+  static const ReferenceElement& Get(ElementType type, int order);
 
   ElementType Type() const { return Type_; }
+  /// Polynomial order: 1 for the linear elements, p for Lagrange elements.
+  int Order() const { return Order_; }
   int Dimension() const { return Dimension_; }
   int NumberOfNodes() const { return NumberOfNodes_; }
   int NumberOfQuadraturePoints() const { return NumberOfQuadraturePoints_; }
@@ -88,16 +104,52 @@ public:
   int NumberOfCornerFrames() const { return static_cast<int>(CornerFrames_.size()); }
   const CornerFrame& GetCornerFrame(int k) const { return CornerFrames_[k]; }
 
+  /// Points where S is sampled besides the quadrature points, for the inversion test and the
+  /// minimum scaled Jacobian: none for linear elements (they use corner frames), every node
+  /// for Lagrange elements (sample s is node s).
+  int NumberOfSamplePoints() const { return NumberOfSamplePoints_; }
+  /// Ideal-coordinate gradients at sample s, laid out as IdealGradients(q).
+  const double* SampleIdealGradients(int s) const
+  {
+    return &SampleIdealGradients_[s * NumberOfNodes_ * Dimension_];
+  }
+  /// D(phi_I) of a Lagrange element (constant: its ideal is straight-sided), Dimension x
+  /// Dimension, row-major. Empty for linear elements.
+  const double* IdealJacobian() const { return IdealJacobian_.data(); }
+  /// The corner frames of the linear element of the family, as directions: for frame k, the
+  /// ideal edge matrix E_ideal (columns = ideal edges from the corner to its neighbours,
+  /// row-major) and its scaled Jacobian. At a sample point, S E_ideal holds the curved
+  /// element's tangent vectors along those edge directions: for a straight-sided element at a
+  /// vertex they ARE the linear corner frame's edges, so the minimum scaled Jacobian of a
+  /// straight Lagrange element is its linear element's. Lagrange elements only.
+  int NumberOfSampleFrames() const { return static_cast<int>(SampleFrameIdealScaled_.size()); }
+  const double* SampleFrameEdges(int k) const
+  {
+    return &SampleFrameEdges_[static_cast<std::size_t>(k * Dimension_ * Dimension_)];
+  }
+  double SampleFrameIdealScaledJacobian(int k) const
+  {
+    return SampleFrameIdealScaled_[static_cast<std::size_t>(k)];
+  }
+
   /// Shape functions and their master gradients at an arbitrary master point (for tests and
   /// for evaluating S at corners of non-simplicial elements). N: NumberOfNodes doubles (may be
   /// null); dN: NumberOfNodes * Dimension doubles, node-major.
   void EvaluateShapeFunctions(const double* xi, double* N, double* dN) const;
 
-  /// Builds a reference element from scratch (Get() caches one per type).
-  explicit ReferenceElement(ElementType type);
+  /// Builds a reference element from scratch (Get() caches one per type and order).
+  explicit ReferenceElement(ElementType type, int order = 1);
+  ~ReferenceElement();
+  ReferenceElement(ReferenceElement&&) noexcept;
+  ReferenceElement(const ReferenceElement&) = delete;
+  ReferenceElement& operator=(const ReferenceElement&) = delete;
 
 private:
+  void BuildSamples();
+
   ElementType Type_;
+  int Order_ = 1;
+  std::unique_ptr<LagrangeBasis> Basis_; ///< order >= 2 only
   int Dimension_ = 0;
   int NumberOfNodes_ = 0;
   int NumberOfQuadraturePoints_ = 0;
@@ -109,6 +161,11 @@ private:
   std::vector<double> IdealNodes_;
   std::vector<double> MasterNodes_;
   std::vector<CornerFrame> CornerFrames_;
+  int NumberOfSamplePoints_ = 0;
+  std::vector<double> SampleIdealGradients_;
+  std::vector<double> IdealJacobian_;
+  std::vector<double> SampleFrameEdges_;
+  std::vector<double> SampleFrameIdealScaled_;
 };
 
 } // namespace hcs
