@@ -1,5 +1,8 @@
 #include "hcsOCCTModel.h"
 
+#include "hcsFaceClassifier.h"
+#include "hcsSurfaceProjector.h"
+
 #include <BRepAdaptor_Curve.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
@@ -14,6 +17,7 @@
 #include <Extrema_ExtPC.hxx>
 #include <Extrema_POnCurv.hxx>
 #include <Geom2d_Curve.hxx>
+#include <GeomAbs_SurfaceType.hxx>
 #include <Geom_Surface.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESControl_Controller.hxx>
@@ -205,19 +209,70 @@ struct FaceData
   TopoDS_Face Face;
   BRepAdaptor_Surface Surface;
   ParameterRange U, V;
+  // Periods of the underlying surface (0 when not periodic), for faces that cover only part of
+  // a period: a parameter given one period away is brought back next to the face.
+  double UPeriod = 0.0, VPeriod = 0.0;
   double Tolerance = 0.0;
-  // The fast classifier: built once from the face's pcurves (a polygonal approximation of the
-  // trimming loops in UV), then every query is a point-in-polygon test. BRepClass_FaceClassifier
-  // re-intersects the exact pcurves on every call, which is what SurfaceContainsExact uses.
+  // The fast classifier, built once from the face's pcurves and shared (read-only) by the
+  // per-thread clones: certain answers away from the trimming loops, and the exact
+  // BRepClass_FaceClassifier (what SurfaceContainsExact uses) in a thin band around them.
+  std::shared_ptr<const FaceClassifier> Polygon;
+  // OCCT's own cached classifier, kept only for a face whose loops the polygon cannot close in
+  // UV; it asks the exact classifier about every point within its coarse polygon's chord error.
   std::unique_ptr<BRepTopAdaptor_FClass2d> Classifier;
   // True when the face is its whole UV box (one wire running along the box sides: a full
   // cylinder, sphere, torus, an untrimmed B-spline patch). Containment is then a box test, ~20x
   // cheaper than the polygon test on B-spline faces with finely sampled pcurves.
   bool NaturalBounds = false;
-  // ShapeAnalysis_Surface keeps a grid of sample points for the starting guess of its projection;
-  // it is stateful (non-const methods), hence mutable and one per face.
+  // Projection on a free-form surface (B-spline, extrusion, ...): sample grid + Newton, built
+  // once and shared by the clones. Null on planes, cylinders, cones, spheres and tori, where
+  // ShapeAnalysis_Surface has closed forms.
+  std::shared_ptr<const SurfaceProjector> Projector;
+  // ShapeAnalysis_Surface: the closed forms, and the global fallback of the projection; it is
+  // stateful (non-const methods), hence mutable and one per face.
   mutable Handle(ShapeAnalysis_Surface) Analysis;
 };
+
+namespace
+{
+
+// Periodic parameters into the face's range: full-period faces wrap into [Min, Max]; a face on
+// part of a periodic surface gets the representative nearest its range (as OCCT's classifiers
+// "recadre" on periodic surfaces).
+double NextToRange(double t, const ParameterRange& range, double period)
+{
+  if (range.Periodic)
+  {
+    return Wrap(t, range.Min, range.Max);
+  }
+  if (!(period > 0.0) || (t >= range.Min && t <= range.Max))
+  {
+    return t;
+  }
+  const double middle = 0.5 * (range.Min + range.Max);
+  return t - period * std::round((t - middle) / period);
+}
+
+void BringNextToFace(const FaceData& f, double& u, double& v)
+{
+  u = NextToRange(u, f.U, f.UPeriod);
+  v = NextToRange(v, f.V, f.VPeriod);
+}
+
+bool HasClosedFormProjection(GeomAbs_SurfaceType type)
+{
+  return type == GeomAbs_Plane || type == GeomAbs_Cylinder || type == GeomAbs_Cone ||
+         type == GeomAbs_Sphere || type == GeomAbs_Torus;
+}
+
+bool ExactlyContains(const FaceData& f, double u, double v)
+{
+  BRepClass_FaceClassifier classifier(f.Face, gp_Pnt2d(u, v), Precision::PConfusion());
+  const TopAbs_State state = classifier.State();
+  return state == TopAbs_IN || state == TopAbs_ON;
+}
+
+} // namespace
 
 struct OCCTModel::Internals
 {
@@ -242,6 +297,7 @@ struct OCCTModel::Internals
                                                                      : nullptr;
   }
   bool BuildCaches(std::string& error);
+  bool CopyForThread(const Internals& from);
   bool ProjectOnFaceByDistance(const FaceData& face, const gp_Pnt& p, double& u, double& v) const;
 };
 
@@ -347,13 +403,9 @@ std::unique_ptr<OCCTModel> OCCTModel::Load(const std::string& path, std::string&
 std::unique_ptr<GeometryModel> OCCTModel::CloneForThread() const
 {
   std::unique_ptr<OCCTModel> clone(new OCCTModel);
-  clone->Impl->FileName = this->Impl->FileName;
-  clone->Impl->Format = this->Impl->Format;
-  clone->Impl->Shape = this->Impl->Shape;
-  std::string error;
   try
   {
-    if (!clone->Impl->BuildCaches(error))
+    if (!clone->Impl->CopyForThread(*this->Impl))
     {
       return nullptr;
     }
@@ -468,11 +520,30 @@ bool OCCTModel::Internals::BuildCaches(std::string& error)
           f.V = { vmin, vmin + period, true };
         }
       }
-      // 2D tolerance for the classifier: parametric confusion, so points on the trimming loops
-      // count as ON (inside) while points a visible distance outside are OUT.
-      f.Classifier.reset(new BRepTopAdaptor_FClass2d(f.Face, Precision::PConfusion()));
+      f.UPeriod = f.Surface.IsUPeriodic() ? f.Surface.UPeriod() : 0.0;
+      f.VPeriod = f.Surface.IsVPeriodic() ? f.Surface.VPeriod() : 0.0;
       f.NaturalBounds = FaceIsWholeUVBox(f.Face, umin, umax, vmin, vmax);
+      if (!f.NaturalBounds)
+      {
+        auto polygon = std::make_shared<FaceClassifier>();
+        if (polygon->Build(f.Face))
+        {
+          f.Polygon = std::move(polygon);
+        }
+        else
+        {
+          // 2D tolerance: parametric confusion, so points on the trimming loops count as ON
+          // (inside) while points a visible distance outside are OUT.
+          f.Classifier.reset(new BRepTopAdaptor_FClass2d(f.Face, Precision::PConfusion()));
+        }
+      }
       f.Analysis = new ShapeAnalysis_Surface(BRep_Tool::Surface(f.Face));
+      if (!HasClosedFormProjection(f.Surface.GetType()))
+      {
+        auto projector = std::make_shared<SurfaceProjector>();
+        projector->Build(f.Surface, f.U, f.V);
+        f.Projector = std::move(projector);
+      }
     }
   }
   catch (const Standard_Failure& failure)
@@ -491,6 +562,58 @@ bool OCCTModel::Internals::BuildCaches(std::string& error)
   {
     error = "the shape has a zero-size bounding box";
     return false;
+  }
+  return true;
+}
+
+// The per-thread part of a model: the same shape, numbering, ranges and classifier polygons,
+// with its own adaptors (OCCT's B-spline evaluation caches live in them) and projection state.
+// Much cheaper than BuildCaches: no UV-bound optimisation, no pcurve sampling.
+bool OCCTModel::Internals::CopyForThread(const Internals& from)
+{
+  this->FileName = from.FileName;
+  this->Format = from.Format;
+  this->Shape = from.Shape;
+  this->Maps = from.Maps;
+  this->Vertices = from.Vertices;
+  this->Box = from.Box;
+  this->Size = from.Size;
+  this->Edges = std::vector<EdgeData>(from.Edges.size());
+  for (std::size_t i = 0; i < from.Edges.size(); ++i)
+  {
+    const EdgeData& source = from.Edges[i];
+    EdgeData& e = this->Edges[i];
+    e.Edge = source.Edge;
+    e.Degenerated = source.Degenerated;
+    e.Seam = source.Seam;
+    e.DegeneratePoint = source.DegeneratePoint;
+    e.Range = source.Range;
+    e.Tolerance = source.Tolerance;
+    if (!e.Degenerated)
+    {
+      e.Curve.Initialize(e.Edge);
+    }
+  }
+  this->Faces = std::vector<FaceData>(from.Faces.size());
+  for (std::size_t i = 0; i < from.Faces.size(); ++i)
+  {
+    const FaceData& source = from.Faces[i];
+    FaceData& f = this->Faces[i];
+    f.Face = source.Face;
+    f.Surface.Initialize(f.Face, true);
+    f.U = source.U;
+    f.V = source.V;
+    f.UPeriod = source.UPeriod;
+    f.VPeriod = source.VPeriod;
+    f.Tolerance = source.Tolerance;
+    f.Polygon = source.Polygon;
+    f.Projector = source.Projector;
+    f.NaturalBounds = source.NaturalBounds;
+    if (source.Classifier)
+    {
+      f.Classifier.reset(new BRepTopAdaptor_FClass2d(f.Face, Precision::PConfusion()));
+    }
+    f.Analysis = new ShapeAnalysis_Surface(BRep_Tool::Surface(f.Face));
   }
   return true;
 }
@@ -614,19 +737,25 @@ bool OCCTModel::SurfaceContains(int tag, double u, double v) const
   {
     return false;
   }
-  if (f->U.Periodic)
-  {
-    u = Wrap(u, f->U.Min, f->U.Max);
-  }
-  if (f->V.Periodic)
-  {
-    v = Wrap(v, f->V.Min, f->V.Max);
-  }
+  BringNextToFace(*f, u, v);
   if (f->NaturalBounds)
   {
     const double slack = Precision::PConfusion();
     return u >= f->U.Min - slack && u <= f->U.Max + slack && v >= f->V.Min - slack &&
            v <= f->V.Max + slack;
+  }
+  if (f->Polygon)
+  {
+    switch (f->Polygon->Classify(u, v))
+    {
+      case FaceClassifier::Answer::Inside:
+        return true;
+      case FaceClassifier::Answer::Outside:
+        return false;
+      case FaceClassifier::Answer::Uncertain:
+        break;
+    }
+    return ExactlyContains(*f, u, v);
   }
   const TopAbs_State state = f->Classifier->Perform(gp_Pnt2d(u, v), true);
   return state == TopAbs_IN || state == TopAbs_ON;
@@ -645,17 +774,8 @@ bool OCCTModel::SurfaceContainsExact(int tag, double u, double v) const
   {
     return false;
   }
-  if (f->U.Periodic)
-  {
-    u = Wrap(u, f->U.Min, f->U.Max);
-  }
-  if (f->V.Periodic)
-  {
-    v = Wrap(v, f->V.Min, f->V.Max);
-  }
-  BRepClass_FaceClassifier classifier(f->Face, gp_Pnt2d(u, v), Precision::PConfusion());
-  const TopAbs_State state = classifier.State();
-  return state == TopAbs_IN || state == TopAbs_ON;
+  BringNextToFace(*f, u, v);
+  return ExactlyContains(*f, u, v);
 }
 
 bool OCCTModel::ProjectOnCurve(int tag, const double p[3], double& t, double& distance) const
@@ -797,18 +917,17 @@ bool OCCTModel::ProjectOnSurface(int tag,
   const gp_Pnt point(p[0], p[1], p[2]);
   try
   {
-    // Fast path: projection on the untrimmed surface (ShapeAnalysis_Surface handles
-    // singularities and seams), accepted when the foot is inside the trimmed face.
-    gp_Pnt2d uv = f->Analysis->ValueOfUV(point, Precision::Confusion());
-    double pu = uv.X(), pv = uv.Y();
-    if (f->U.Periodic)
+    // Fast path: projection on the untrimmed surface, accepted when the foot is inside the
+    // trimmed face. Free-form surfaces: grid start + Newton; closed forms and Newton's failures:
+    // ShapeAnalysis_Surface (which handles singularities and seams).
+    double pu = 0.0, pv = 0.0;
+    if (!f->Projector || !f->Projector->Project(f->Surface, point, pu, pv))
     {
-      pu = Wrap(pu, f->U.Min, f->U.Max);
+      const gp_Pnt2d uv = f->Analysis->ValueOfUV(point, Precision::Confusion());
+      pu = uv.X();
+      pv = uv.Y();
     }
-    if (f->V.Periodic)
-    {
-      pv = Wrap(pv, f->V.Min, f->V.Max);
-    }
+    BringNextToFace(*f, pu, pv);
     if (this->SurfaceContains(tag, pu, pv))
     {
       u = pu;
@@ -824,6 +943,33 @@ bool OCCTModel::ProjectOnSurface(int tag,
     }
     u = pu;
     v = pv;
+    distance = point.Distance(f->Surface.Value(u, v));
+    return std::isfinite(distance);
+  }
+  catch (const Standard_Failure&)
+  {
+    return false;
+  }
+}
+
+bool OCCTModel::ProjectOnSurfaceExact(int tag,
+  const double p[3],
+  double& u,
+  double& v,
+  double& distance) const
+{
+  const FaceData* f = this->Impl->Face(tag);
+  if (!f)
+  {
+    return false;
+  }
+  const gp_Pnt point(p[0], p[1], p[2]);
+  try
+  {
+    if (!this->Impl->ProjectOnFaceByDistance(*f, point, u, v))
+    {
+      return false;
+    }
     distance = point.Distance(f->Surface.Value(u, v));
     return std::isfinite(distance);
   }

@@ -87,6 +87,15 @@ public:
   /// SurfaceContains); kept for tests and the classifier benchmark.
   bool SurfaceContainsExact(int tag, double u, double v) const;
 
+  /// Projection by the slower exact BRepExtrema_DistShapeShape between the point and the face
+  /// (ProjectOnSurface answers from the untrimmed surface when its foot is inside the face);
+  /// kept for tests and the benchmark.
+  bool ProjectOnSurfaceExact(int tag,
+    const double p[3],
+    double& u,
+    double& v,
+    double& distance) const;
+
   /// Writes the loaded shape as STEP, IGES or BREP (by extension). Used by the tests to produce
   /// the same model in every format.
   bool Write(const std::string& path, std::string& error) const;

@@ -116,12 +116,13 @@ TEST(GmshNumbering, MatchesMapShapesOnEveryStepFile)
           double x0, y0, z0, x1, y1, z1;
           gmsh::model::getBoundingBox(3, tag, x0, y0, z0, x1, y1, z1);
           // gmsh's boxes (BRepBndLib::Add) enclose the control polygons of B-splines and the
-          // shape tolerances: ours (optimal) must lie inside, and gmsh's may not be much larger.
+          // shape tolerances: ours (optimal) must lie inside, and gmsh's may not be much larger
+          // (the control net of the loft's B-spline sides overshoots its surface by 10%).
           const double g0[3] = { x0, y0, z0 }, g1[3] = { x1, y1, z1 };
           for (int k = 0; k < 3; ++k)
           {
             same = same && lo[k] >= g0[k] - 1e-7 * size && hi[k] <= g1[k] + 1e-7 * size &&
-                   lo[k] - g0[k] <= 0.1 * size && g1[k] - hi[k] <= 0.1 * size;
+                   lo[k] - g0[k] <= 0.2 * size && g1[k] - hi[k] <= 0.2 * size;
           }
         }
         EXPECT_TRUE(same) << path << ": gmsh entity (" << dim << ", " << tag

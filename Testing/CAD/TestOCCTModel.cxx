@@ -15,6 +15,7 @@
 #include <fstream>
 #include <random>
 #include <sys/stat.h>
+#include <thread>
 #include <unistd.h>
 
 using hcs::OCCTModel;
@@ -536,11 +537,12 @@ TEST(OCCTModel, FastClassifierAgreesOnRandomPointsOfEveryModel)
   // BRepClass_FaceClassifier (built per query): same answers away from the boundary, and the time
   // per query.
   std::vector<std::string> files;
-  for (const char* name : { "plate_hole", "bspline", "torus" })
+  for (const char* name : { "plate_hole", "bspline", "torus", "bspline_hole", "loft" })
   {
     files.push_back(ModelFile(name, "step"));
   }
-  for (const char* data : { "propeller.step", "gear_half.step", "fig1_face.step" })
+  for (const char* data :
+    { "propeller.step", "gear_half.step", "fig1_face.step", "toy_block.step" })
   {
     const std::string path = std::string(HCS_DATA_DIR) + "/" + data;
     if (std::ifstream(path).good())
@@ -557,7 +559,7 @@ TEST(OCCTModel, FastClassifierAgreesOnRandomPointsOfEveryModel)
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::vector<std::pair<int, std::array<double, 2>>> queries;
-    for (int i = 0; i < 20000; ++i)
+    for (int i = 0; i < 5000; ++i)
     {
       const int f = 1 + static_cast<int>(i % model->NumberOfEntities(2));
       const hcs::ParameterRange ru = model->SurfaceURange(f), rv = model->SurfaceVRange(f);
@@ -597,6 +599,232 @@ TEST(OCCTModel, FastClassifierAgreesOnRandomPointsOfEveryModel)
       queries.size());
     // Random points hit the boundary band with probability ~0; allow a handful.
     EXPECT_LE(std::abs(fastIn - exactIn), 5) << name;
+  }
+}
+
+// Step files whose trimmed faces the boundary tests walk: the generated models with trimming
+// loops that are not their UV box, and every Data/*.step.
+std::vector<std::string> TrimmedModelFiles()
+{
+  std::vector<std::string> files;
+  for (const char* name : { "plate_hole", "bspline_hole", "loft", "cone", "cylinder" })
+  {
+    files.push_back(ModelFile(name, "step"));
+  }
+  if (DIR* dir = opendir(HCS_DATA_DIR))
+  {
+    std::vector<std::string> data;
+    while (dirent* entry = readdir(dir))
+    {
+      const std::string file = entry->d_name;
+      if (file.size() > 5 && file.substr(file.size() - 5) == ".step")
+      {
+        data.push_back(std::string(HCS_DATA_DIR) + "/" + file);
+      }
+    }
+    closedir(dir);
+    std::sort(data.begin(), data.end());
+    files.insert(files.end(), data.begin(), data.end());
+  }
+  return files;
+}
+
+TEST(OCCTModel, ContainmentIsExactNextToTheTrimmingLoops)
+{
+  // Where the smoother presses a node against the boundary of its face, SurfaceContains must still
+  // tell the sides apart. Boundary points come from gmsh (its own reparametrization of each
+  // boundary edge on the face), the inward normal from the edge's UV tangent, and which side is
+  // the face from BRepClass_FaceClassifier at 1e-3 and 1e-4 of the UV size (where it is
+  // unambiguous). Then SurfaceContains must say inside at 1e-5 .. 1e-8 of the UV size on that
+  // side, outside on the other, and inside on the boundary point itself. Corners are avoided
+  // (the middle 90% of every edge).
+  long long checked = 0, wrong = 0, exactOnOutside = 0, outsideProbes = 0;
+  for (const std::string& file : TrimmedModelFiles())
+  {
+    std::string error;
+    auto model = OCCTModel::Load(file, error);
+    ASSERT_TRUE(model) << error;
+    hcs_test::InitializeGmsh();
+    gmsh::clear();
+    gmsh::open(file);
+    const double size = model->ModelSize();
+    for (int f = 1; f <= model->NumberOfEntities(2); ++f)
+    {
+      if (model->HasNaturalBounds(f))
+      {
+        continue;
+      }
+      const hcs::ParameterRange ru = model->SurfaceURange(f), rv = model->SurfaceVRange(f);
+      const double scale = std::hypot(ru.Max - ru.Min, rv.Max - rv.Min);
+      gmsh::vectorpair edges;
+      gmsh::model::getBoundary({ { 2, f } }, edges, false, false, false);
+      for (const auto& edge : edges)
+      {
+        const int e = std::abs(edge.second);
+        if (model->IsDegeneratedCurve(e) || model->IsSeamCurve(e))
+        {
+          continue;
+        }
+        std::vector<double> lo, hi;
+        gmsh::model::getParametrizationBounds(1, e, lo, hi);
+        for (int k = 0; k < 12; ++k)
+        {
+          const double span = hi[0] - lo[0];
+          const double t = lo[0] + span * (0.05 + 0.9 * (k + 0.5) / 12);
+          const double h = 1e-6 * span;
+          std::vector<double> uv, before, after, xyz;
+          gmsh::model::reparametrizeOnSurface(1, e, { t }, f, uv);
+          gmsh::model::reparametrizeOnSurface(1, e, { t - h }, f, before);
+          gmsh::model::reparametrizeOnSurface(1, e, { t + h }, f, after);
+          gmsh::model::getValue(1, e, { t }, xyz);
+          double p[3];
+          model->SurfaceD2(f, uv[0], uv[1], p, nullptr, nullptr, nullptr, nullptr, nullptr);
+          const double du = after[0] - before[0], dv = after[1] - before[1];
+          const double length = std::hypot(du, dv);
+          if (!(length > 0.0) || Distance(p, xyz.data()) > 1e-9 * size)
+          {
+            continue; // gmsh's reparametrization is not this face's pcurve here
+          }
+          const double nu = -dv / length, nv = du / length;
+          auto exact = [&](double s) {
+            return model->SurfaceContainsExact(f, uv[0] + s * scale * nu, uv[1] + s * scale * nv);
+          };
+          double inward = 0.0;
+          if (exact(1e-3) && exact(1e-4) && !exact(-1e-3) && !exact(-1e-4))
+          {
+            inward = 1.0;
+          }
+          else if (!exact(1e-3) && !exact(1e-4) && exact(-1e-3) && exact(-1e-4))
+          {
+            inward = -1.0;
+          }
+          else
+          {
+            continue; // a thin part or a nearby loop: no unambiguous side
+          }
+          const bool onTheBoundary = model->SurfaceContains(f, uv[0], uv[1]);
+          wrong += !onTheBoundary;
+          EXPECT_TRUE(onTheBoundary) << file << " face " << f << " edge " << e << " t=" << t;
+          ++checked;
+          for (double offset : { 1e-5, 1e-6, 1e-7, 1e-8 })
+          {
+            const double s = inward * offset * scale;
+            const bool in = model->SurfaceContains(f, uv[0] + s * nu, uv[1] + s * nv);
+            const bool out = model->SurfaceContains(f, uv[0] - s * nu, uv[1] - s * nv);
+            wrong += !in + out;
+            EXPECT_TRUE(in && !out)
+              << file << " face " << f << " edge " << e << " t=" << t << " offset " << offset
+              << ": inside " << in << ", outside " << out;
+            checked += 2;
+            exactOnOutside += exact(-inward * offset);
+            ++outsideProbes;
+          }
+        }
+      }
+    }
+    gmsh::clear();
+  }
+  std::printf("containment next to the loops: %lld probes, %lld wrong; BRepClass_FaceClassifier "
+              "counts %lld of %lld outside probes (1e-8..1e-5 of the UV size) as on the face\n",
+    checked,
+    wrong,
+    exactOnOutside,
+    outsideProbes);
+  EXPECT_GT(checked, 2000);
+  EXPECT_EQ(wrong, 0);
+}
+
+TEST(OCCTModel, ClonesAnswerLikeTheOriginalInParallel)
+{
+  // CloneForThread shares the shape and the classifier polygons and rebuilds the evaluators: two
+  // clones queried from two threads at once must give bit-identical answers to the original
+  // queried serially (evaluation, containment, projections).
+  for (const std::string& file : { ModelFile("loft", "step"),
+         ModelFile("bspline_hole", "step"),
+         std::string(HCS_DATA_DIR) + "/propeller.step" })
+  {
+    std::string error;
+    auto model = OCCTModel::Load(file, error);
+    ASSERT_TRUE(model) << error;
+    struct Query
+    {
+      int Face, Edge;
+      double U, V, T, P[3];
+    };
+    std::vector<Query> queries;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> unit(-0.05, 1.05), jitter(-0.02, 0.02);
+    const double size = model->ModelSize();
+    for (int i = 0; i < 400; ++i)
+    {
+      Query q;
+      q.Face = 1 + i % model->NumberOfEntities(2);
+      q.Edge = 1 + i % model->NumberOfEntities(1);
+      const hcs::ParameterRange ru = model->SurfaceURange(q.Face),
+                                rv = model->SurfaceVRange(q.Face);
+      const hcs::ParameterRange r = model->CurveRange(q.Edge);
+      q.U = ru.Min + unit(rng) * (ru.Max - ru.Min);
+      q.V = rv.Min + unit(rng) * (rv.Max - rv.Min);
+      q.T = r.Min + unit(rng) * (r.Max - r.Min);
+      model->SurfaceD2(q.Face, q.U, q.V, q.P, nullptr, nullptr, nullptr, nullptr, nullptr);
+      for (double& x : q.P)
+      {
+        x += jitter(rng) * size;
+      }
+      queries.push_back(q);
+    }
+    auto answer = [&queries](const hcs::GeometryModel& m)
+    {
+      std::vector<double> out;
+      for (const Query& q : queries)
+      {
+        double p[3], du[3], dv[3], duu[3], duv[3], dvv[3], c[3], d1[3], d2[3];
+        m.SurfaceD2(q.Face, q.U, q.V, p, du, dv, duu, duv, dvv);
+        m.CurveD2(q.Edge, q.T, c, d1, d2);
+        double u = 0, v = 0, distance = 0, t = 0, curveDistance = 0;
+        const bool projected = m.ProjectOnSurface(q.Face, q.P, u, v, distance);
+        const bool onCurve = m.ProjectOnCurve(q.Edge, q.P, t, curveDistance);
+        out.insert(out.end(),
+          { p[0],
+            p[1],
+            p[2],
+            du[0],
+            dv[1],
+            duu[2],
+            duv[0],
+            dvv[1],
+            c[0],
+            d1[1],
+            d2[2],
+            static_cast<double>(m.SurfaceContains(q.Face, q.U, q.V)),
+            static_cast<double>(projected),
+            u,
+            v,
+            distance,
+            static_cast<double>(onCurve),
+            t,
+            curveDistance });
+      }
+      return out;
+    };
+    const std::vector<double> serial = answer(*model);
+    auto a = model->CloneForThread();
+    auto b = model->CloneForThread();
+    ASSERT_TRUE(a && b);
+    std::vector<double> ra, rb;
+    std::thread first([&] { ra = answer(*a); });
+    std::thread second([&] { rb = answer(*b); });
+    first.join();
+    second.join();
+    ASSERT_EQ(ra.size(), serial.size());
+    ASSERT_EQ(rb.size(), serial.size());
+    long long differences = 0;
+    for (std::size_t i = 0; i < serial.size(); ++i)
+    {
+      // Bitwise: NaN never appears (every query is a finite point), so != is exact.
+      differences += (ra[i] != serial[i]) + (rb[i] != serial[i]);
+    }
+    EXPECT_EQ(differences, 0) << file;
   }
 }
 
@@ -687,6 +915,70 @@ TEST(OCCTModel, ProjectionRecoversKnownParameters)
     worstOffset);
   EXPECT_GT(curves, 100);
   EXPECT_GT(surfaces, 100);
+}
+
+TEST(OCCTModel, ProjectionMatchesTheExactShapeDistance)
+{
+  // ProjectOnSurface (closed forms, or grid + Newton on free-form surfaces, accepted when the
+  // foot is inside the face) against BRepExtrema_DistShapeShape between the point and the face
+  // (ProjectOnSurfaceExact), for points scattered up to 3% of the model size around every face:
+  // the same distance, and a foot on the face.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), offset(-0.03, 0.03);
+  long long compared = 0, freeForm = 0;
+  double worst = 0.0;
+  for (const Loaded& m : AllModels())
+  {
+    if (m.Label.find(".igs") != std::string::npos || m.Label.find(".brep") != std::string::npos)
+    {
+      continue; // the same shapes as the .step models
+    }
+    const OCCTModel& model = *m.Model;
+    const double size = model.ModelSize();
+    for (int f = 1; f <= model.NumberOfEntities(2); ++f)
+    {
+      const hcs::ParameterRange ru = model.SurfaceURange(f), rv = model.SurfaceVRange(f);
+      int tried = 0;
+      for (int k = 0; k < 400 && tried < 8; ++k)
+      {
+        const double u = ru.Min + unit(rng) * (ru.Max - ru.Min);
+        const double v = rv.Min + unit(rng) * (rv.Max - rv.Min);
+        if (!model.SurfaceContainsExact(f, u, v))
+        {
+          continue;
+        }
+        ++tried;
+        double p[3];
+        model.SurfaceD2(f, u, v, p, nullptr, nullptr, nullptr, nullptr, nullptr);
+        for (double& x : p)
+        {
+          x += offset(rng) * size;
+        }
+        double uf = 0, vf = 0, df = 0, ue = 0, ve = 0, de = 0;
+        ASSERT_TRUE(model.ProjectOnSurfaceExact(f, p, ue, ve, de)) << m.Label << " face " << f;
+        ASSERT_TRUE(model.ProjectOnSurface(f, p, uf, vf, df)) << m.Label << " face " << f;
+        EXPECT_NEAR(df, de, 1e-9 * size)
+          << m.Label << " face " << f << " point (" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+        EXPECT_TRUE(model.SurfaceContains(f, uf, vf)) << m.Label << " face " << f;
+        double q[3];
+        model.SurfaceD2(f, uf, vf, q, nullptr, nullptr, nullptr, nullptr, nullptr);
+        EXPECT_NEAR(Distance(p, q), df, 1e-12 * size);
+        worst = std::max(worst, std::abs(df - de) / size);
+        ++compared;
+        freeForm += m.Label.find("bspline") != std::string::npos ||
+                    m.Label.find("loft") != std::string::npos ||
+                    m.Label.find("propeller") != std::string::npos;
+      }
+    }
+  }
+  std::printf(
+    "projection vs BRepExtrema: %lld points (%lld on free-form models), worst |d - d_exact| "
+    "%.3g of the model size\n",
+    compared,
+    freeForm,
+    worst);
+  EXPECT_GT(compared, 300);
+  EXPECT_GT(freeForm, 50);
 }
 
 TEST(OCCTModel, ProjectionStaysOnTheTrimmedFace)

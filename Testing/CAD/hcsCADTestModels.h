@@ -9,6 +9,7 @@
 
 #include <gmsh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -37,7 +38,7 @@ inline void InitializeGmsh()
 inline const std::vector<std::string>& ModelNames()
 {
   static const std::vector<std::string> names = {
-    "box", "cylinder", "sphere", "cone", "torus", "bspline", "plate_hole"
+    "box", "cylinder", "sphere", "cone", "torus", "bspline", "plate_hole", "bspline_hole", "loft"
   };
   return names;
 }
@@ -57,7 +58,7 @@ inline double ExpectedModelSize(const std::string& name)
     return std::sqrt(25.0 + 25.0 + 1.0); // R = 2, r = 0.5
   if (name == "plate_hole")
     return std::sqrt(100.0 + 100.0); // 10 x 10 plate in z = 0
-  return -1.0;                       // bspline: no closed form (control net bounds only)
+  return -1.0; // bspline, bspline_hole, loft: no closed form (control net bounds only)
 }
 
 inline std::string OutputPath(const std::string& file)
@@ -92,7 +93,7 @@ inline void BuildInGmsh(const std::string& name)
   {
     occ::addTorus(0, 0, 0, 2, 0.5);
   }
-  else if (name == "bspline")
+  else if (name == "bspline" || name == "bspline_hole")
   {
     // 5 x 4 control net over [0,4] x [0,3] with a bump: a cubic x cubic patch.
     std::vector<int> points;
@@ -104,7 +105,82 @@ inline void BuildInGmsh(const std::string& name)
         points.push_back(occ::addPoint(i, j, z));
       }
     }
-    occ::addBSplineSurface(points, 5);
+    const int patch = occ::addBSplineSurface(points, 5);
+    if (name == "bspline_hole")
+    {
+      gmsh::vectorpair controlPoints;
+      for (const int point : points)
+      {
+        controlPoints.push_back({ 0, point });
+      }
+      occ::remove(controlPoints);
+      // A trimmed B-spline face: the patch minus a vertical cylinder, whose intersection curve
+      // (a B-spline pcurve) is the inner loop.
+      const int cylinder = occ::addCylinder(2.1, 1.4, -3, 0, 0, 6, 0.6);
+      gmsh::vectorpair out;
+      std::vector<gmsh::vectorpair> map;
+      occ::cut({ { 2, patch } }, { { 3, cylinder } }, out, map);
+    }
+  }
+  else if (name == "loft")
+  {
+    // A loft through three four-edge sections (straight sides, a spline bottom and an
+    // overhanging spline top): four B-spline side faces and two planes trimmed by splines.
+    std::vector<int> wires;
+    for (int j = 0; j < 3; ++j)
+    {
+      const double y = 0.5 * j, s = j == 1 ? 1.15 : 1.0;
+      const int p0 = occ::addPoint(0, y, 0), p1 = occ::addPoint(2 * s, y, 0);
+      const int p2 = occ::addPoint(2 * s, y, 0.6), p3 = occ::addPoint(0, y, 0.6);
+      std::vector<int> top{ p2 };
+      for (const auto& xz :
+        std::vector<std::pair<double, double>>{
+          { 1.6, 0.65 }, { 1.0, 0.8 }, { 1.2, 1.1 }, { 0.75, 1.2 }, { 0.5, 0.8 }, { 0.2, 0.65 } })
+      {
+        top.push_back(occ::addPoint(xz.first * s, y, xz.second + 0.1 * j));
+      }
+      top.push_back(p3);
+      const int middle = occ::addPoint(s, y, -0.1 - 0.05 * j);
+      wires.push_back(occ::addWire({ occ::addSpline({ p0, middle, p1 }),
+        occ::addLine(p1, p2),
+        occ::addSpline(top),
+        occ::addLine(p3, p0) }));
+    }
+    gmsh::vectorpair loft;
+    occ::addThruSections(wires, loft, -1, true, false);
+    occ::synchronize();
+    // Keep the solid and its boundary only (the section wires and spline points stay otherwise).
+    gmsh::vectorpair keep = loft, boundary;
+    for (int dim = 3; dim > 0; --dim)
+    {
+      gmsh::vectorpair of;
+      for (const auto& e : keep)
+      {
+        if (e.first == dim)
+        {
+          of.push_back(e);
+        }
+      }
+      gmsh::model::getBoundary(of, boundary, false, false, false);
+      for (auto& b : boundary)
+      {
+        b.second = std::abs(b.second);
+      }
+      keep.insert(keep.end(), boundary.begin(), boundary.end());
+    }
+    for (int dim = 2; dim >= 0; --dim)
+    {
+      gmsh::vectorpair all, drop;
+      gmsh::model::getEntities(all, dim);
+      for (const auto& e : all)
+      {
+        if (std::find(keep.begin(), keep.end(), e) == keep.end())
+        {
+          drop.push_back(e);
+        }
+      }
+      occ::remove(drop);
+    }
   }
   else if (name == "plate_hole")
   {
