@@ -34,9 +34,11 @@ if(HCS_BUILD_BENCHMARKS)
     add_executable(${name} "${source}")
     target_link_libraries(${name} PRIVATE hcs_core benchmark::benchmark hcs_warnings)
     if(TARGET hcs_cad)
-      target_link_libraries(${name} PRIVATE hcs_cad)
+      # The CAD benchmarks build their test models with gmsh (Testing/CAD/hcsCADTestModels.h).
+      target_link_libraries(${name} PRIVATE hcs_cad Gmsh::Gmsh)
     endif()
-    target_compile_definitions(${name} PRIVATE HCS_DATA_DIR="${hcs_data_dir}")
+    target_compile_definitions(${name} PRIVATE
+      HCS_DATA_DIR="${hcs_data_dir}" HCS_TEST_OUTPUT_DIR="${hcs_test_output_dir}")
   endforeach()
 endif()
 

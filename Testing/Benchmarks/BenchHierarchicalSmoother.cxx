@@ -3,12 +3,24 @@
 // structured hexahedra and Kuhn tetrahedra. Reports sweeps, node visits per second and the
 // quality before and after.
 //
+// With OpenCASCADE: the cost of a surface-node visit on trimmed B-spline faces against planar
+// faces (BM_SurfaceVisitsPlanarVsBSpline), on two thin tetrahedral plates of the same size with
+// the same hole, one flat, one whose top and bottom are a doubly curved B-spline patch.
+//
 //   BenchHierarchicalSmoother --benchmark_filter=Hex
 #include "../Core/TestHierarchicalSmootherGeometry.h"
 
 #include "hcsHierarchicalSmoother.h"
 
 #include <benchmark/benchmark.h>
+
+#if __has_include("hcsOCCTModel.h")
+#include "../CAD/hcsCADTestMeshes.h"
+#include "../CAD/hcsCADTestModels.h"
+#include "hcsOCCTModel.h"
+
+#include <map>
+#endif
 
 namespace
 {
@@ -77,6 +89,200 @@ void BM_SweepOfOptimalHexCube(benchmark::State& state)
     benchmark::Counter(static_cast<double>(visits), benchmark::Counter::kIsRate);
 }
 
+#if __has_include("hcsOCCTModel.h")
+// A 4 x 3 plate, 0.3 thick, with a vertical hole of radius 0.6, meshed with tetrahedra of size
+// 0.15 through its STEP file (so the mesh's entity tags are the OCCT numbering). "flat": planar
+// top and bottom. "bspline": the top is the B-spline patch of the "bspline" test model and the
+// body its extrusion downwards, so top and bottom are trimmed B-spline faces and the sides
+// surfaces of extrusion.
+struct Plate
+{
+  std::unique_ptr<hcs::OCCTModel> Model;
+  hcs::SmoothingMesh Mesh;
+};
+
+Plate MakePlate(const std::string& kind)
+{
+  namespace occ = gmsh::model::occ;
+  hcs_test::InitializeGmsh();
+  gmsh::clear();
+  gmsh::model::add(kind);
+  gmsh::vectorpair body;
+  if (kind == "flat")
+  {
+    body = { { 3, occ::addBox(0, 0, -0.3, 4, 3, 0.3) } };
+  }
+  else
+  {
+    std::vector<int> points;
+    for (int j = 0; j < 4; ++j)
+    {
+      for (int i = 0; i < 5; ++i)
+      {
+        points.push_back(
+          occ::addPoint(i, j, 0.4 * std::sin(1.3 * i) * std::cos(0.9 * j) + 0.1 * i * j));
+      }
+    }
+    const int patch = occ::addBSplineSurface(points, 5);
+    gmsh::vectorpair controls;
+    for (const int point : points)
+    {
+      controls.push_back({ 0, point });
+    }
+    occ::remove(controls);
+    gmsh::vectorpair extruded;
+    occ::extrude({ { 2, patch } }, 0, 0, -0.3, extruded);
+    for (const auto& e : extruded)
+    {
+      if (e.first == 3)
+      {
+        body.push_back(e);
+      }
+    }
+  }
+  gmsh::vectorpair out;
+  std::vector<gmsh::vectorpair> map;
+  occ::cut(body, { { 3, occ::addCylinder(2.1, 1.4, -3, 0, 0, 6, 0.6) } }, out, map);
+  occ::synchronize();
+  const std::string step = hcs_test::OutputPath("bench_plate_" + kind + ".step");
+  gmsh::write(step);
+  gmsh::clear();
+  gmsh::open(step);
+  gmsh::option::setNumber("Mesh.MeshSizeMin", 0.15);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", 0.15);
+  gmsh::model::mesh::generate(3);
+
+  Plate plate;
+  std::string error;
+  plate.Model = hcs::OCCTModel::Load(step, error);
+  const hcs_test::ClassifiedNodes nodes = hcs_test::NodesOfCurrentMesh();
+  std::vector<std::size_t> tags;
+  std::vector<double> coord, param;
+  gmsh::model::mesh::getNodes(tags, coord, param, -1, -1, true, false);
+  std::map<std::size_t, long long> index;
+  {
+    // NodesOfCurrentMesh walks the entities in gmsh's order; repeat the walk for the tags.
+    gmsh::vectorpair entities;
+    gmsh::model::getEntities(entities);
+    long long next = 0;
+    for (const auto& entity : entities)
+    {
+      std::vector<std::size_t> entityTags;
+      std::vector<double> c, q;
+      gmsh::model::mesh::getNodes(entityTags, c, q, entity.first, entity.second, false, false);
+      for (const std::size_t tag : entityTags)
+      {
+        index[tag] = next++;
+      }
+    }
+  }
+  hcs::SmoothingMesh& mesh = plate.Mesh;
+  mesh.Dimension = 3;
+  mesh.Points = nodes.Points;
+  mesh.NodeDimension = nodes.Dimension;
+  mesh.NodeTag = nodes.Tag;
+  mesh.NodeParameters = nodes.Parameters;
+  std::vector<std::size_t> elementTags, elementNodes;
+  gmsh::model::mesh::getElementsByType(4, elementTags, elementNodes);
+  mesh.CellOffsets.push_back(0);
+  for (std::size_t e = 0; e < elementTags.size(); ++e)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      mesh.CellConnectivity.push_back(index.at(elementNodes[4 * e + k]));
+    }
+    mesh.CellOffsets.push_back(static_cast<long long>(mesh.CellConnectivity.size()));
+    mesh.CellTypes.push_back(hcs::ElementType::Tetrahedron);
+  }
+  gmsh::clear();
+  return plate;
+}
+
+// Every surface node moved in (u,v) by up to 0.4 of the element size, kept inside its face.
+void RandomizeSurfaceNodes(hcs::SmoothingMesh& mesh, const hcs::GeometryModel& model)
+{
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (long long n = 0; n < mesh.NumberOfNodes(); ++n)
+  {
+    if (mesh.NodeDimension[static_cast<std::size_t>(n)] != 2)
+    {
+      continue;
+    }
+    const int tag = mesh.NodeTag[static_cast<std::size_t>(n)];
+    double* q = mesh.NodeParameters.data() + 2 * n;
+    double p[3], du[3], dv[3];
+    model.SurfaceD2(tag, q[0], q[1], p, du, dv, nullptr, nullptr, nullptr);
+    double step[2] = { 0.4 * 0.15 * unit(random) /
+                         std::sqrt(du[0] * du[0] + du[1] * du[1] + du[2] * du[2]),
+      0.4 * 0.15 * unit(random) / std::sqrt(dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]) };
+    for (int halving = 0; halving < 10; ++halving, step[0] *= 0.5, step[1] *= 0.5)
+    {
+      if (model.SurfaceContains(tag, q[0] + step[0], q[1] + step[1]))
+      {
+        q[0] += step[0];
+        q[1] += step[1];
+        break;
+      }
+    }
+    model.SurfaceD2(
+      tag, q[0], q[1], mesh.Points.data() + 3 * n, nullptr, nullptr, nullptr, nullptr, nullptr);
+  }
+}
+
+// Surface nodes only (curves and interior fixed), one thread: every visit is a surface visit.
+// Flat and B-spline runs alternate so that the machine's load affects both alike; the counters
+// give microseconds per visit (wall time of the sweeps over their visits) and their ratio.
+void BM_SurfaceVisitsPlanarVsBSpline(benchmark::State& state)
+{
+  static Plate flat = MakePlate("flat");
+  static Plate curved = MakePlate("bspline");
+  if (!flat.Model || !curved.Model)
+  {
+    state.SkipWithError("plate models not built");
+    return;
+  }
+  hcs::SmootherOptions options;
+  options.SmoothCurves = false;
+  options.SmoothVolume = false;
+  options.Threads = 1;
+  options.MaximumSweeps = 20;
+  struct Tally
+  {
+    double Seconds = 0.0;
+    long long Visits = 0;
+    long long Sweeps = 0;
+  } tally[2];
+  Plate* plates[2] = { &flat, &curved };
+  for (auto _ : state)
+  {
+    for (int k = 0; k < 2; ++k)
+    {
+      hcs::SmoothingMesh mesh = plates[k]->Mesh;
+      RandomizeSurfaceNodes(mesh, *plates[k]->Model);
+      const hcs::HierarchicalSmoother smoother(plates[k]->Model.get(), options);
+      const hcs::SmootherResult result = smoother.Run(mesh);
+      // Sweep 0 is the input evaluation: the visits are in sweeps 1..n.
+      tally[k].Seconds += result.History.back().Seconds - result.History.front().Seconds;
+      for (const hcs::SweepRecord& record : result.History)
+      {
+        tally[k].Visits += record.NodeVisits;
+      }
+      tally[k].Sweeps += static_cast<long long>(result.History.size()) - 1;
+    }
+  }
+  const double flatCost = 1e6 * tally[0].Seconds / std::max<long long>(1, tally[0].Visits);
+  const double curvedCost = 1e6 * tally[1].Seconds / std::max<long long>(1, tally[1].Visits);
+  state.counters["flat_cells"] = static_cast<double>(flat.Mesh.NumberOfCells());
+  state.counters["bspline_cells"] = static_cast<double>(curved.Mesh.NumberOfCells());
+  state.counters["flat_us_per_visit"] = flatCost;
+  state.counters["bspline_us_per_visit"] = curvedCost;
+  state.counters["ratio"] = curvedCost / flatCost;
+  state.counters["flat_sweeps"] = static_cast<double>(tally[0].Sweeps) / state.iterations();
+  state.counters["bspline_sweeps"] = static_cast<double>(tally[1].Sweeps) / state.iterations();
+}
+#endif
+
 } // namespace
 
 BENCHMARK(BM_SmoothRandomizedHexCube)
@@ -86,5 +292,8 @@ BENCHMARK(BM_SmoothRandomizedHexCube)
   ->Iterations(1);
 BENCHMARK(BM_SmoothRandomizedTetCube)->Arg(12)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_SweepOfOptimalHexCube)->Arg(20)->Unit(benchmark::kMillisecond);
+#if __has_include("hcsOCCTModel.h")
+BENCHMARK(BM_SurfaceVisitsPlanarVsBSpline)->Unit(benchmark::kMillisecond)->Iterations(3);
+#endif
 
 BENCHMARK_MAIN();
