@@ -5,7 +5,8 @@
 //
 // With OpenCASCADE: the cost of a surface-node visit on trimmed B-spline faces against planar
 // faces (BM_SurfaceVisitsPlanarVsBSpline), on two thin tetrahedral plates of the same size with
-// the same hole, one flat, one whose top and bottom are a doubly curved B-spline patch.
+// the same hole, one flat, one whose top and bottom are a doubly curved B-spline patch; and the
+// cost of a visit per sweep on the tangled lofted hex block of issue 8 (BM_LoftBlock).
 //
 //   BenchHierarchicalSmoother --benchmark_filter=Hex
 #include "../Core/TestHierarchicalSmootherGeometry.h"
@@ -90,6 +91,52 @@ void BM_SweepOfOptimalHexCube(benchmark::State& state)
 }
 
 #if __has_include("hcsOCCTModel.h")
+// The volume mesh gmsh holds (linear tetrahedra and hexahedra: gmsh's node order is VTK's) with
+// the nodes' CAD classification.
+hcs::SmoothingMesh CurrentGmshMesh()
+{
+  const hcs_test::ClassifiedNodes nodes = hcs_test::NodesOfCurrentMesh();
+  // NodesOfCurrentMesh walks the entities in gmsh's order; the same walk numbers the tags.
+  std::map<std::size_t, long long> index;
+  gmsh::vectorpair entities;
+  gmsh::model::getEntities(entities);
+  long long next = 0;
+  for (const auto& entity : entities)
+  {
+    std::vector<std::size_t> entityTags;
+    std::vector<double> c, q;
+    gmsh::model::mesh::getNodes(entityTags, c, q, entity.first, entity.second, false, false);
+    for (const std::size_t tag : entityTags)
+    {
+      index[tag] = next++;
+    }
+  }
+  hcs::SmoothingMesh mesh;
+  mesh.Dimension = 3;
+  mesh.Points = nodes.Points;
+  mesh.NodeDimension = nodes.Dimension;
+  mesh.NodeTag = nodes.Tag;
+  mesh.NodeParameters = nodes.Parameters;
+  mesh.CellOffsets.push_back(0);
+  for (const auto& type : { std::make_pair(4, hcs::ElementType::Tetrahedron),
+         std::make_pair(5, hcs::ElementType::Hexahedron) })
+  {
+    const std::size_t count = type.first == 4 ? 4 : 8;
+    std::vector<std::size_t> elementTags, elementNodes;
+    gmsh::model::mesh::getElementsByType(type.first, elementTags, elementNodes);
+    for (std::size_t e = 0; e < elementTags.size(); ++e)
+    {
+      for (std::size_t k = 0; k < count; ++k)
+      {
+        mesh.CellConnectivity.push_back(index.at(elementNodes[count * e + k]));
+      }
+      mesh.CellOffsets.push_back(static_cast<long long>(mesh.CellConnectivity.size()));
+      mesh.CellTypes.push_back(type.second);
+    }
+  }
+  return mesh;
+}
+
 // A 4 x 3 plate, 0.3 thick, with a vertical hole of radius 0.6, meshed with tetrahedra of size
 // 0.15 through its STEP file (so the mesh's entity tags are the OCCT numbering). "flat": planar
 // top and bottom. "bspline": the top is the B-spline patch of the "bspline" test model and the
@@ -155,45 +202,7 @@ Plate MakePlate(const std::string& kind)
   Plate plate;
   std::string error;
   plate.Model = hcs::OCCTModel::Load(step, error);
-  const hcs_test::ClassifiedNodes nodes = hcs_test::NodesOfCurrentMesh();
-  std::vector<std::size_t> tags;
-  std::vector<double> coord, param;
-  gmsh::model::mesh::getNodes(tags, coord, param, -1, -1, true, false);
-  std::map<std::size_t, long long> index;
-  {
-    // NodesOfCurrentMesh walks the entities in gmsh's order; repeat the walk for the tags.
-    gmsh::vectorpair entities;
-    gmsh::model::getEntities(entities);
-    long long next = 0;
-    for (const auto& entity : entities)
-    {
-      std::vector<std::size_t> entityTags;
-      std::vector<double> c, q;
-      gmsh::model::mesh::getNodes(entityTags, c, q, entity.first, entity.second, false, false);
-      for (const std::size_t tag : entityTags)
-      {
-        index[tag] = next++;
-      }
-    }
-  }
-  hcs::SmoothingMesh& mesh = plate.Mesh;
-  mesh.Dimension = 3;
-  mesh.Points = nodes.Points;
-  mesh.NodeDimension = nodes.Dimension;
-  mesh.NodeTag = nodes.Tag;
-  mesh.NodeParameters = nodes.Parameters;
-  std::vector<std::size_t> elementTags, elementNodes;
-  gmsh::model::mesh::getElementsByType(4, elementTags, elementNodes);
-  mesh.CellOffsets.push_back(0);
-  for (std::size_t e = 0; e < elementTags.size(); ++e)
-  {
-    for (int k = 0; k < 4; ++k)
-    {
-      mesh.CellConnectivity.push_back(index.at(elementNodes[4 * e + k]));
-    }
-    mesh.CellOffsets.push_back(static_cast<long long>(mesh.CellConnectivity.size()));
-    mesh.CellTypes.push_back(hcs::ElementType::Tetrahedron);
-  }
+  plate.Mesh = CurrentGmshMesh();
   gmsh::clear();
   return plate;
 }
@@ -281,6 +290,80 @@ void BM_SurfaceVisitsPlanarVsBSpline(benchmark::State& state)
   state.counters["flat_sweeps"] = static_cast<double>(tally[0].Sweeps) / state.iterations();
   state.counters["bspline_sweeps"] = static_cast<double>(tally[1].Sweeps) / state.iterations();
 }
+
+// The lofted block of issue 8: the "loft" test model (three four-edge sections, B-spline sides
+// with an overhanging bump, planes trimmed by splines) as 13 x 4 x 2 transfinite hexahedra, some
+// inverted by the bump. A full run (one thread); the counters give the microseconds per visit of
+// the first and the last sweep: nodes pressed against the bump's trimming curves late in the run
+// used to cost ~300 us per visit, growing over the sweeps.
+void BM_LoftBlock(benchmark::State& state)
+{
+  static Plate loft;
+  if (!loft.Model)
+  {
+    const std::string step = hcs_test::ModelFile("loft", "step");
+    std::string error;
+    loft.Model = hcs::OCCTModel::Load(step, error);
+    gmsh::clear();
+    gmsh::open(step);
+    gmsh::vectorpair curves, faces, volumes;
+    gmsh::model::getEntities(curves, 1);
+    for (const auto& c : curves)
+    {
+      // Intervals by the curve's main direction: 13 along x, 4 along y, 2 along z.
+      std::vector<double> lo, hi, a, b;
+      gmsh::model::getParametrizationBounds(1, c.second, lo, hi);
+      gmsh::model::getValue(1, c.second, lo, a);
+      gmsh::model::getValue(1, c.second, hi, b);
+      const double d[3] = { std::abs(b[0] - a[0]), std::abs(b[1] - a[1]), std::abs(b[2] - a[2]) };
+      const int axis = d[0] >= d[1] && d[0] >= d[2] ? 0 : (d[1] >= d[2] ? 1 : 2);
+      gmsh::model::mesh::setTransfiniteCurve(c.second, (axis == 0 ? 13 : axis == 1 ? 4 : 2) + 1);
+    }
+    gmsh::model::getEntities(faces, 2);
+    for (const auto& f : faces)
+    {
+      gmsh::model::mesh::setTransfiniteSurface(f.second);
+      gmsh::model::mesh::setRecombine(2, f.second);
+    }
+    gmsh::model::getEntities(volumes, 3);
+    for (const auto& v : volumes)
+    {
+      gmsh::model::mesh::setTransfiniteVolume(v.second);
+    }
+    gmsh::model::mesh::generate(3);
+    loft.Mesh = CurrentGmshMesh();
+    gmsh::clear();
+  }
+  if (!loft.Model || loft.Mesh.NumberOfCells() == 0)
+  {
+    state.SkipWithError("loft block not built");
+    return;
+  }
+  hcs::SmootherOptions options;
+  options.Threads = 1;
+  hcs::SmootherResult result;
+  for (auto _ : state)
+  {
+    hcs::SmoothingMesh mesh = loft.Mesh;
+    result = hcs::HierarchicalSmoother(loft.Model.get(), options).Run(mesh);
+  }
+  const std::vector<hcs::SweepRecord>& h = result.History;
+  auto perVisit = [&h](std::size_t k)
+  { return 1e6 * (h[k].Seconds - h[k - 1].Seconds) / std::max<long long>(1, h[k].NodeVisits); };
+  long long visits = 0;
+  for (const hcs::SweepRecord& record : h)
+  {
+    visits += record.NodeVisits;
+  }
+  state.counters["cells"] = static_cast<double>(loft.Mesh.NumberOfCells());
+  state.counters["sweeps"] = static_cast<double>(h.size() - 1);
+  state.counters["inverted_in"] = static_cast<double>(h.front().InvertedCount);
+  state.counters["inverted_out"] = static_cast<double>(h.back().InvertedCount);
+  state.counters["us_per_visit_first"] = h.size() > 1 ? perVisit(1) : 0.0;
+  state.counters["us_per_visit_last"] = h.size() > 1 ? perVisit(h.size() - 1) : 0.0;
+  state.counters["us_per_visit_mean"] =
+    1e6 * (h.back().Seconds - h.front().Seconds) / std::max<long long>(1, visits);
+}
 #endif
 
 } // namespace
@@ -294,6 +377,7 @@ BENCHMARK(BM_SmoothRandomizedTetCube)->Arg(12)->Unit(benchmark::kMillisecond)->I
 BENCHMARK(BM_SweepOfOptimalHexCube)->Arg(20)->Unit(benchmark::kMillisecond);
 #if __has_include("hcsOCCTModel.h")
 BENCHMARK(BM_SurfaceVisitsPlanarVsBSpline)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_LoftBlock)->Unit(benchmark::kMillisecond)->Iterations(3);
 #endif
 
 BENCHMARK_MAIN();
