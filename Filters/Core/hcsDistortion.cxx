@@ -1,5 +1,7 @@
 #include "hcsDistortion.h"
 
+#include "hcsJacobianValidity.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -133,13 +135,23 @@ double MinimumScaledJacobianImpl(const ReferenceElement& ref, const double* X)
   return minimum;
 }
 
+// The certificate of an element whose sampled determinants are all positive; the types whose
+// samples include the points that decide (JacobianValidity::SamplesDecide) need none.
+JacobianVerdict CertifyPositiveSamples(const ReferenceElement& ref, const double* X)
+{
+  const JacobianValidity& validity = JacobianValidity::Get(ref.Type(), ref.Order());
+  return validity.SamplesDecide() ? JacobianVerdict::Valid : validity.Certify(X).Verdict;
+}
+
 template<int N>
 ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
 {
   ElementQuality result;
   result.MinimumDeterminant = MinimumDeterminantImpl<N>(ref, X);
   result.MinimumScaledJacobian = MinimumScaledJacobianImpl<N>(ref, X);
-  result.Inverted = !(result.MinimumDeterminant > 0.0);
+  result.Validity =
+    result.MinimumDeterminant > 0.0 ? CertifyPositiveSamples(ref, X) : JacobianVerdict::Inverted;
+  result.Inverted = result.Validity != JacobianVerdict::Valid;
   if (result.Inverted)
   {
     result.Distortion = Infinity;
@@ -161,8 +173,9 @@ ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
 template<int N>
 double DistortionImpl(const ReferenceElement& ref, const double* X, double delta)
 {
-  // Unregularised: an element inverted at a corner only is inverted too (as in QualityImpl).
-  if (!(delta > 0.0) && !(MinimumDeterminantImpl<N>(ref, X) > 0.0))
+  // Unregularised: an element inverted anywhere is inverted (as in QualityImpl).
+  if (!(delta > 0.0) && (!(MinimumDeterminantImpl<N>(ref, X) > 0.0) ||
+                          CertifyPositiveSamples(ref, X) != JacobianVerdict::Valid))
   {
     return Infinity;
   }

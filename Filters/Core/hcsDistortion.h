@@ -19,6 +19,7 @@
 // That is why the node derivatives cost about as much as the value.
 #pragma once
 
+#include "hcsJacobianValidity.h"
 #include "hcsReferenceElement.h"
 #include "hcsRegularization.h"
 
@@ -94,9 +95,11 @@ struct ElementQuality
   double Distortion;
   /// 1 / eta_e in [0, 1]; 0 for an inverted element.
   double Quality;
-  /// Non-positive det S at some quadrature point or corner (see CornerFrame), or, for a
-  /// Lagrange element, at some quadrature point or node.
+  /// Not proved valid: det J <= 0 somewhere in the cell, or undecided (Validity != Valid).
   bool Inverted;
+  /// The validity certificate (hcsJacobianValidity.h): Inverted at once when a quadrature
+  /// point or corner frame has det S <= 0, otherwise the Bezier bound of det J over the cell.
+  JacobianVerdict Validity;
   /// Minimum over corner frames of det(E) / prod |E columns|, divided by the same value of the
   /// ideal element: 1 for the ideal, negative at an inverted corner. For tetrahedra this is
   /// Verdict's tet scaled Jacobian; for quadrilaterals and hexahedra Verdict's corner scaled

@@ -221,3 +221,45 @@ TEST(MeshQuality, PlanarFrameOfADegenerateSetFails)
   MeshView view = mesh.View();
   EXPECT_FALSE(ComputeMeshPlanarFrame(view, view.Frame));
 }
+
+// The Inverted array means "not proved valid anywhere in the cell": a hexahedron whose
+// determinant is positive at every corner and quadrature point but negative along an edge (see
+// TestJacobianValidity.cxx) counts as inverted, with quality 0, next to a valid cube.
+TEST(MeshQuality, CellInvertedOnlyBetweenItsSamplesCountsAsInverted)
+{
+  FlatMesh mesh;
+  mesh.Add(ElementType::Hexahedron,
+    { -0.276,
+      0.352,
+      -0.028,
+      0.72,
+      -0.045,
+      0.441,
+      1.675,
+      1.036,
+      0.035,
+      -0.381,
+      1.252,
+      -0.022,
+      0.191,
+      -0.047,
+      1.076,
+      1.024,
+      0.585,
+      0.522,
+      0.639,
+      0.814,
+      1.054,
+      -0.068,
+      0.877,
+      1.279 });
+  mesh.Add(ElementType::Hexahedron,
+    { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1 });
+  const MeshQuality quality = EvaluateMeshQuality(mesh.View());
+  EXPECT_GT(quality.MinimumDeterminant[0], 0.0); // every sample positive
+  EXPECT_EQ(quality.Inverted[0], 1);
+  EXPECT_EQ(quality.Quality[0], 0.0);
+  EXPECT_EQ(quality.Inverted[1], 0);
+  EXPECT_NEAR(quality.Quality[1], 1.0, 1e-12);
+  EXPECT_EQ(quality.Overall.Inverted, 1);
+}
