@@ -196,6 +196,18 @@ BezierSpace::BezierSpace(const std::vector<SimplexFactor>& factors)
   for (const SimplexFactor& shape : factors)
   {
     Factors_.push_back(MakeFactor(shape));
+    const FactorData& added = Factors_.back();
+    double norm = 0.0;
+    for (int r = 0; r < added.Count; ++r)
+    {
+      double row = 0.0;
+      for (int c = 0; c < added.Count; ++c)
+      {
+        row += std::abs(added.FromSamples[static_cast<std::size_t>(r * added.Count + c)]);
+      }
+      norm = std::max(norm, row);
+    }
+    Amplification_ *= norm;
     Dimension_ += shape.Dimension;
     Strides_.push_back(Count_);
     Count_ *= Factors_.back().Count;

@@ -62,6 +62,12 @@ public:
   /// scratch: at least NumberOfCoefficients() doubles. The arrays may not alias.
   void CoefficientsFromSamples(const double* samples, double* coefficients, double* scratch) const;
 
+  /// Bound of the amplification of sample errors into coefficient errors: the max-row-sum norm
+  /// of the sample-to-coefficient map (product over the factors). An error e in the samples
+  /// changes a coefficient by at most e times this. Grows quickly with the degree (27 for the
+  /// linear hexahedron's (2,2,2), about 1.8e8 for (8,8,8)).
+  double SampleAmplification() const { return Amplification_; }
+
   /// Number of children of one subdivision step of factor f (2, 4 or 8: the segment into
   /// halves, the triangle into 4, the tetrahedron into 8); the other factors are not split.
   /// Splitting one factor at a time lets a caller refine only the directions that need it.
@@ -106,6 +112,7 @@ private:
   std::vector<double> Points_;
   std::vector<unsigned char> IsVertex_;
   bool SamplesAreCoefficients_ = false;
+  double Amplification_ = 1.0;
 };
 
 /// Bernstein basis function of multi-index (a_1..a_d) and degree n on the d-simplex at the

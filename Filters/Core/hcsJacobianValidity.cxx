@@ -192,7 +192,12 @@ JacobianCertificate JacobianValidity::CertifySamples(const double* samples,
     result.LowerBound = result.MinimumValue;
     return result;
   }
-  const double margin = options.RelativeMargin * scale;
+  // The rounding of the samples (a few ulps of the largest) amplified by the transform: a
+  // coefficient below that could have either sign. Negligible for the linear types (the
+  // hexahedron's amplification is 27), decisive at high polynomial degree.
+  const double rounding =
+    16.0 * std::numeric_limits<double>::epsilon() * Space_.SampleAmplification();
+  const double margin = std::max(options.RelativeMargin, rounding) * scale;
   double small[2 * SmallSpace];
   std::vector<double> large;
   double* coefficients = small;

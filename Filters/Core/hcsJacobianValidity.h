@@ -53,8 +53,9 @@ struct ValidityOptions
   int MaximumDepth = 30;
   /// Subdomains examined at most, the root included.
   int MaximumSubdomains = 2048;
-  /// A coefficient is positive when it exceeds this times the largest |sample|: below it the
-  /// rounding of the sample-to-coefficient transform could hide its sign.
+  /// A coefficient is positive when it exceeds this times the largest |sample| (or the
+  /// rounding of the samples amplified by the sample-to-coefficient transform, if larger):
+  /// below it rounding could hide its sign.
   double RelativeMargin = 1e-12;
 };
 

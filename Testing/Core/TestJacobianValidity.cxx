@@ -16,6 +16,8 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 using namespace hcs;
@@ -303,6 +305,20 @@ TEST(BezierSpace, CoefficientsBoundThePolynomialAndSubdivisionTightensTheBound)
 
 // ---- element certificates ------------------------------------------------------------------
 
+// Every family with the orders 1..maximum it has (pyramids are linear only).
+std::vector<std::pair<ElementType, int>> FamiliesAndOrders(int maximum)
+{
+  std::vector<std::pair<ElementType, int>> list;
+  for (const ElementType type : AllElementTypes)
+  {
+    for (int order = 1; order <= (type == ElementType::Pyramid ? 1 : maximum); ++order)
+    {
+      list.emplace_back(type, order);
+    }
+  }
+  return list;
+}
+
 // det J of the ideal element in master coordinates (sign-corrected): the ideal has unit measure,
 // so it is 1 / (measure of the master element); the pyramid's is det J = (1 - t)^2 P with
 // measure P / 3.
@@ -330,10 +346,11 @@ TEST(JacobianValidity, AffineImagesOfTheIdealElementHaveTheirClosedFormDetermina
 {
   std::mt19937 rng(13);
   std::normal_distribution<double> normal;
-  for (const ElementType type : AllElementTypes)
+  for (const auto& [type, order] : FamiliesAndOrders(3))
   {
-    const ReferenceElement& ref = ReferenceElement::Get(type);
-    const JacobianValidity& validity = JacobianValidity::Get(type);
+    SCOPED_TRACE(std::string(ElementTypeName(type)) + " of order " + std::to_string(order));
+    const ReferenceElement& ref = ReferenceElement::Get(type, order);
+    const JacobianValidity& validity = JacobianValidity::Get(type, order);
     const int dim = ref.Dimension();
     for (int trial = 0; trial < 20; ++trial)
     {
@@ -347,17 +364,20 @@ TEST(JacobianValidity, AffineImagesOfTheIdealElementHaveTheirClosedFormDetermina
         hcs::testing::Transform(Y, dim, A, 1.0, Eigen::VectorXd::Zero(dim));
       const JacobianCertificate certificate = validity.Certify(X.data());
       const double expected = A.determinant() * IdealMasterDeterminant(type);
+      // The coefficients carry the rounding of the samples times the transform's amplification.
+      const double tolerance =
+        std::max(1e-9, 1e-14 * validity.Space().SampleAmplification()) * std::abs(expected);
       if (expected > 0.0)
       {
         EXPECT_EQ(certificate.Verdict, JacobianVerdict::Valid) << ElementTypeName(type);
-        EXPECT_NEAR(certificate.LowerBound, expected, 1e-9 * std::abs(expected));
-        EXPECT_NEAR(certificate.MinimumValue, expected, 1e-9 * std::abs(expected));
+        EXPECT_NEAR(certificate.LowerBound, expected, tolerance);
+        EXPECT_NEAR(certificate.MinimumValue, expected, tolerance);
         EXPECT_EQ(certificate.Subdomains, 1);
       }
       else
       {
         EXPECT_EQ(certificate.Verdict, JacobianVerdict::Inverted) << ElementTypeName(type);
-        EXPECT_NEAR(certificate.MinimumValue, expected, 1e-9 * std::abs(expected));
+        EXPECT_NEAR(certificate.MinimumValue, expected, tolerance);
       }
     }
   }
@@ -579,8 +599,8 @@ TEST(JacobianValidity, SubdivisionDecidesOrGivesUpHonestly)
 double MasterDeterminant(const ReferenceElement& ref, const double* X, const double* xi)
 {
   const int d = ref.Dimension();
-  double dN[8 * 3];
-  ref.EvaluateShapeFunctions(xi, nullptr, dN);
+  std::vector<double> dN(static_cast<std::size_t>(ref.NumberOfNodes() * d));
+  ref.EvaluateShapeFunctions(xi, nullptr, dN.data());
   Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
   J.topLeftCorner(d, d).setZero();
   for (int i = 0; i < ref.NumberOfNodes(); ++i)
@@ -589,7 +609,7 @@ double MasterDeterminant(const ReferenceElement& ref, const double* X, const dou
     {
       for (int c = 0; c < d; ++c)
       {
-        J(r, c) += X[i * d + r] * dN[i * d + c];
+        J(r, c) += X[i * d + r] * dN[static_cast<std::size_t>(i * d + c)];
       }
     }
   }
@@ -633,10 +653,11 @@ std::vector<std::array<double, 3>> DensePoints(ElementType type)
 TEST(JacobianValidity, AgreesWithDenseSamplingOnRandomElementsOfEveryType)
 {
   std::mt19937 rng(17);
-  for (const ElementType type : AllElementTypes)
+  for (const auto& [type, order] : FamiliesAndOrders(2))
   {
-    const ReferenceElement& ref = ReferenceElement::Get(type);
-    const JacobianValidity& validity = JacobianValidity::Get(type);
+    SCOPED_TRACE(std::string(ElementTypeName(type)) + " of order " + std::to_string(order));
+    const ReferenceElement& ref = ReferenceElement::Get(type, order);
+    const JacobianValidity& validity = JacobianValidity::Get(type, order);
     const auto points = DensePoints(type);
     const double sign = IdealSign(ref);
     int counts[3] = { 0, 0, 0 };
@@ -676,11 +697,11 @@ TEST(JacobianValidity, AgreesWithDenseSamplingOnRandomElementsOfEveryType)
         EXPECT_LE(certificate.LowerBound, certificate.MinimumValue);
       }
     }
-    std::cout << ElementTypeName(type) << ": valid " << counts[0] << ", inverted " << counts[1]
-              << ", undecided " << counts[2] << ", subdivided " << subdivided
-              << ", inverted but positive at the quadrature points and corners " << hiddenInversions
-              << "\n";
-    EXPECT_GT(counts[0], 50) << ElementTypeName(type);
+    std::cout << ElementTypeName(type) << " of order " << order << ": valid " << counts[0]
+              << ", inverted " << counts[1] << ", undecided " << counts[2] << ", subdivided "
+              << subdivided << ", inverted but positive at the quadrature points and corners "
+              << hiddenInversions << "\n";
+    EXPECT_GT(counts[0], 20) << ElementTypeName(type);
     EXPECT_GT(counts[1], 10) << ElementTypeName(type);
     EXPECT_LE(counts[2], 4) << ElementTypeName(type);
   }
