@@ -1,5 +1,7 @@
 #include "vtkGmshCADMeshReader.h"
 
+#include "hcsFileChecks.h"
+#include "hcsMshPreScan.h"
 #include "hcsNodeClassification.h"
 #include "hcsOCCTModel.h"
 
@@ -486,178 +488,143 @@ bool OpenWithGmsh(const char* path, std::string& error)
   return true;
 }
 
-bool FileReadable(const char* path)
+/// Options that keep gmsh on the code paths the pre-scan checks (hcsMshPreScan.h): no MSH 2
+/// periodicity pass, no discrete parametrizations, no topology or partition reconstruction.
+void SetReadOptions()
 {
-  std::ifstream in(path, std::ios::binary);
-  return in.good();
+  gmsh::option::setNumber("General.AbortOnError", 0);
+  gmsh::option::setNumber("Mesh.IgnorePeriodicity", 1);
+  gmsh::option::setNumber("Mesh.IgnoreParametrization", 1);
+  gmsh::option::setNumber("Mesh.CreateTopologyMsh2", 0);
+  gmsh::option::setNumber("Mesh.PartitionConvertMsh2", 0);
+  gmsh::option::setNumber("Mesh.SwitchElementTags", 0);
 }
 
-} // namespace
+using BlockList = std::vector<std::pair<const CellMapping*, const ElementBlock*>>;
 
-//------------------------------------------------------------------------------------------------
-vtkGmshCADMeshReader::vtkGmshCADMeshReader()
+/// gmsh::open, ExtractMesh and the cell mappings, under the gmsh mutex, gmsh cleared before
+/// and after. Only for a file the pre-scan accepted.
+bool ReadWithGmsh(const char* path,
+  int elementDimension,
+  GmshMesh& mesh,
+  BlockList& blocks,
+  std::string& error)
 {
-  this->SetNumberOfInputPorts(0);
-}
-
-vtkGmshCADMeshReader::~vtkGmshCADMeshReader()
-{
-  this->SetFileName(nullptr);
-  this->SetCADFileName(nullptr);
-}
-
-bool vtkGmshCADMeshReader::CanReadFile(const char* path)
-{
-  if (!path)
+  std::lock_guard<std::mutex> lock(GmshMutex());
+  bool ok = false;
+  try
   {
-    return false;
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::string first;
-  in >> first;
-  return in.good() && first == "$MeshFormat";
-}
-
-//------------------------------------------------------------------------------------------------
-int vtkGmshCADMeshReader::RequestData(vtkInformation*,
-  vtkInformationVector**,
-  vtkInformationVector* outputVector)
-{
-  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
-  if (!this->FileName || !*this->FileName)
-  {
-    vtkErrorMacro("No FileName set.");
-    return 0;
-  }
-  if (!FileReadable(this->FileName))
-  {
-    vtkErrorMacro("Cannot open mesh file '" << this->FileName << "'.");
-    return 0;
-  }
-  // Without this check gmsh would interpret an arbitrary file by its extension (a .geo script,
-  // a CAD file, ...); the reader is for meshes only.
-  if (!CanReadFile(this->FileName))
-  {
-    vtkErrorMacro("'" << this->FileName << "' is not a Gmsh mesh file (no $MeshFormat header).");
-    return 0;
-  }
-
-  GmshMesh mesh;
-  std::vector<std::pair<const CellMapping*, const ElementBlock*>> blocks;
-  std::string error;
-  {
-    std::lock_guard<std::mutex> lock(GmshMutex());
-    try
+    EnsureGmshInitialized();
+    SetReadOptions();
+    gmsh::clear();
+    ok = OpenWithGmsh(path, error) && ExtractMesh(elementDimension, mesh, error);
+    for (std::size_t b = 0; ok && b < mesh.Blocks.size(); ++b)
     {
-      EnsureGmshInitialized();
-      gmsh::clear();
-      if (!OpenWithGmsh(this->FileName, error) || !ExtractMesh(this->ElementDimension, mesh, error))
-      {
-        gmsh::clear();
-        vtkErrorMacro("'" << this->FileName << "': " << error << ".");
-        return 0;
-      }
-      for (const auto& block : mesh.Blocks)
-      {
-        const CellMapping* mapping = MappingFor(block.GmshType, error);
-        if (!mapping)
-        {
-          gmsh::clear();
-          vtkErrorMacro("'" << this->FileName << "': " << error << ".");
-          return 0;
-        }
-        blocks.emplace_back(mapping, &block);
-      }
-      gmsh::clear();
-    }
-    catch (...)
-    {
-      const std::string message = DescribeCurrentException();
-      try
-      {
-        gmsh::clear();
-      }
-      catch (...)
-      {
-      }
-      vtkErrorMacro("Gmsh cannot read '" << this->FileName << "': " << message);
-      return 0;
+      const CellMapping* mapping = MappingFor(mesh.Blocks[b].GmshType, error);
+      ok = mapping != nullptr;
+      blocks.emplace_back(mapping, &mesh.Blocks[b]);
     }
   }
+  catch (...)
+  {
+    error = "gmsh: " + DescribeCurrentException();
+    ok = false;
+  }
+  try
+  {
+    gmsh::clear();
+  }
+  catch (...)
+  {
+  }
+  return ok;
+}
 
-  // Points: the nodes the output elements use, in gmsh's entity order.
-  std::unordered_map<std::size_t, std::size_t> nodeIndex;
-  nodeIndex.reserve(mesh.Nodes.size());
+/// The output points: the nodes the elements use, in gmsh's entity order, with their
+/// classification arrays. `pointId` maps mesh.Nodes to point ids (-1: unused).
+struct PointArrays
+{
+  vtkNew<vtkPoints> Points;
+  vtkNew<vtkIntArray> Dimension;
+  vtkNew<vtkIntArray> EntityTag;
+  vtkNew<vtkDoubleArray> Parameters;
+  vtkNew<vtkIdTypeArray> NodeTag;
+  std::unordered_map<std::size_t, std::size_t> NodeIndex; ///< gmsh tag -> mesh.Nodes index
+  std::vector<vtkIdType> PointId;                         ///< mesh.Nodes index -> point id
+  long long MissingParameters = 0;
+};
+
+bool IndexNodes(const GmshMesh& mesh, const BlockList& blocks, PointArrays& out, std::string& error)
+{
+  out.NodeIndex.reserve(mesh.Nodes.size());
   for (std::size_t i = 0; i < mesh.Nodes.size(); ++i)
   {
-    if (!nodeIndex.emplace(mesh.Nodes[i].Tag, i).second)
+    if (!out.NodeIndex.emplace(mesh.Nodes[i].Tag, i).second)
     {
-      vtkErrorMacro("'" << this->FileName << "': node " << mesh.Nodes[i].Tag
-                        << " is classified on two entities.");
-      return 0;
+      error = "node " + std::to_string(mesh.Nodes[i].Tag) + " is classified on two entities";
+      return false;
     }
   }
-  std::vector<vtkIdType> pointId(mesh.Nodes.size(), -1);
+  out.PointId.assign(mesh.Nodes.size(), -1);
   for (const auto& entry : blocks)
   {
     for (std::size_t tag : entry.second->Nodes)
     {
-      auto it = nodeIndex.find(tag);
-      if (it == nodeIndex.end())
+      auto it = out.NodeIndex.find(tag);
+      if (it == out.NodeIndex.end())
       {
-        vtkErrorMacro("'" << this->FileName << "': an element uses node " << tag
-                          << ", which is not in the file.");
-        return 0;
+        error = "an element uses node " + std::to_string(tag) + ", which is not in the file";
+        return false;
       }
-      pointId[it->second] = 0;
+      out.PointId[it->second] = 0;
     }
   }
-  vtkIdType numberOfPoints = 0;
-  for (auto& id : pointId)
+  vtkIdType next = 0;
+  for (auto& id : out.PointId)
   {
-    if (id == 0)
-    {
-      id = numberOfPoints++;
-    }
+    id = id == 0 ? next++ : -1;
   }
+  return true;
+}
 
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  points->SetNumberOfPoints(numberOfPoints);
-  vtkNew<vtkIntArray> dimension;
-  dimension->SetName("CADEntityDimension");
-  dimension->SetNumberOfTuples(numberOfPoints);
-  vtkNew<vtkIntArray> entityTag;
-  entityTag->SetName("CADEntityTag");
-  entityTag->SetNumberOfTuples(numberOfPoints);
-  vtkNew<vtkDoubleArray> parameters;
-  parameters->SetName("CADParametricCoordinates");
-  parameters->SetNumberOfComponents(2);
-  parameters->SetNumberOfTuples(numberOfPoints);
-  vtkNew<vtkIdTypeArray> nodeTag;
-  nodeTag->SetName("GmshNodeTag");
-  nodeTag->SetNumberOfTuples(numberOfPoints);
-  long long missingParameters = 0;
+void FillPoints(const GmshMesh& mesh, PointArrays& out)
+{
+  const vtkIdType n = static_cast<vtkIdType>(
+    std::count_if(out.PointId.begin(), out.PointId.end(), [](vtkIdType id) { return id >= 0; }));
+  out.Points->SetDataTypeToDouble();
+  out.Points->SetNumberOfPoints(n);
+  out.Dimension->SetName("CADEntityDimension");
+  out.Dimension->SetNumberOfTuples(n);
+  out.EntityTag->SetName("CADEntityTag");
+  out.EntityTag->SetNumberOfTuples(n);
+  out.Parameters->SetName("CADParametricCoordinates");
+  out.Parameters->SetNumberOfComponents(2);
+  out.Parameters->SetNumberOfTuples(n);
+  out.NodeTag->SetName("GmshNodeTag");
+  out.NodeTag->SetNumberOfTuples(n);
   for (std::size_t i = 0; i < mesh.Nodes.size(); ++i)
   {
-    const vtkIdType id = pointId[i];
+    const vtkIdType id = out.PointId[i];
     if (id < 0)
     {
       continue;
     }
     const NodeRecord& node = mesh.Nodes[i];
-    points->SetPoint(id, node.X);
-    dimension->SetValue(id, node.Dimension);
-    entityTag->SetValue(id, node.EntityTag);
-    parameters->SetTypedTuple(id, node.Parameters);
-    nodeTag->SetValue(id, static_cast<vtkIdType>(node.Tag));
+    out.Points->SetPoint(id, node.X);
+    out.Dimension->SetValue(id, node.Dimension);
+    out.EntityTag->SetValue(id, node.EntityTag);
+    out.Parameters->SetTypedTuple(id, node.Parameters);
+    out.NodeTag->SetValue(id, static_cast<vtkIdType>(node.Tag));
     if ((node.Dimension == 1 || node.Dimension == 2) && !node.HasParameters)
     {
-      ++missingParameters;
+      ++out.MissingParameters;
     }
   }
+}
 
-  // Cells.
+/// The cells of the blocks, in VTK node order, with the gmsh element arrays.
+void FillCells(const BlockList& blocks, const PointArrays& points, vtkUnstructuredGrid* grid)
+{
   vtkIdType numberOfCells = 0;
   vtkIdType connectivitySize = 0;
   for (const auto& entry : blocks)
@@ -680,84 +647,202 @@ int vtkGmshCADMeshReader::RequestData(vtkInformation*,
   elementEntity->SetNumberOfTuples(numberOfCells);
   vtkIdType cellId = 0;
   std::vector<vtkIdType> ids;
-  for (const auto& entry : blocks)
+  for (const auto& [mapping, block] : blocks)
   {
-    const CellMapping& mapping = *entry.first;
-    const ElementBlock& block = *entry.second;
-    const std::size_t n = mapping.VTKToGmsh.size();
+    const std::size_t n = mapping->VTKToGmsh.size();
     ids.resize(n);
-    for (std::size_t e = 0; e < block.Tags.size(); ++e)
+    for (std::size_t e = 0; e < block->Tags.size(); ++e)
     {
-      const std::size_t* gmshNodes = block.Nodes.data() + e * n;
+      const std::size_t* gmshNodes = block->Nodes.data() + e * n;
       for (std::size_t v = 0; v < n; ++v)
       {
-        ids[v] = pointId[nodeIndex[gmshNodes[mapping.VTKToGmsh[v]]]];
+        ids[v] = points.PointId[points.NodeIndex.at(gmshNodes[mapping->VTKToGmsh[v]])];
       }
       cells->InsertNextCell(static_cast<vtkIdType>(n), ids.data());
-      types->SetValue(cellId, static_cast<unsigned char>(mapping.VTKType));
-      elementType->SetValue(cellId, block.GmshType);
-      elementTag->SetValue(cellId, static_cast<vtkIdType>(block.Tags[e]));
-      elementEntity->SetValue(cellId, block.EntityTag);
+      types->SetValue(cellId, static_cast<unsigned char>(mapping->VTKType));
+      elementType->SetValue(cellId, block->GmshType);
+      elementTag->SetValue(cellId, static_cast<vtkIdType>(block->Tags[e]));
+      elementEntity->SetValue(cellId, block->EntityTag);
       ++cellId;
     }
   }
+  grid->SetCells(types, cells);
+  grid->GetCellData()->AddArray(elementType);
+  grid->GetCellData()->AddArray(elementTag);
+  grid->GetCellData()->AddArray(elementEntity);
+}
 
-  // CAD validation (optional).
-  if (this->CADFileName && *this->CADFileName)
+bool HasExtension(const std::string& path, const char* extension)
+{
+  const std::size_t n = std::strlen(extension);
+  if (path.size() < n)
   {
-    std::string cadError;
-    std::unique_ptr<hcs::OCCTModel> model = hcs::OCCTModel::Load(this->CADFileName, cadError);
-    if (!model)
-    {
-      vtkErrorMacro("Cannot load CAD model '" << this->CADFileName << "': " << cadError);
-      return 0;
-    }
-    std::vector<double> xyz(3 * numberOfPoints);
-    for (vtkIdType i = 0; i < numberOfPoints; ++i)
-    {
-      points->GetPoint(i, xyz.data() + 3 * i);
-    }
-    hcs::NodeClassificationReport report = hcs::ValidateNodeClassification(*model,
-      xyz.data(),
-      numberOfPoints,
-      dimension->GetPointer(0),
-      entityTag->GetPointer(0),
-      parameters->GetPointer(0),
-      missingParameters > 0,
-      hcs::InvalidParameterPolicy::Fail,
-      this->CADRelativeTolerance);
-    if (!report.Valid)
-    {
-      vtkErrorMacro("The nodes of '" << this->FileName << "' do not match the CAD model '"
-                                     << this->CADFileName << "': " << report.Summary());
-      return 0;
-    }
+    return false;
+  }
+  std::string tail = path.substr(path.size() - n);
+  std::transform(tail.begin(), tail.end(), tail.begin(), ::tolower);
+  return tail == extension;
+}
+
+} // namespace
+
+//------------------------------------------------------------------------------------------------
+vtkGmshCADMeshReader::vtkGmshCADMeshReader()
+{
+  this->SetNumberOfInputPorts(0);
+}
+
+vtkGmshCADMeshReader::~vtkGmshCADMeshReader()
+{
+  this->SetFileName(nullptr);
+  this->SetCADFileName(nullptr);
+}
+
+bool vtkGmshCADMeshReader::CanReadFile(const char* path)
+{
+  // Never open anything but a regular file: ParaView asks this of any *.msh the user picks, and
+  // opening a FIFO would block the GUI. gmsh itself recognizes a mesh by its first line.
+  if (!path || !hcs::CheckInputFile(path).empty())
+  {
+    return false;
+  }
+  std::ifstream in(path, std::ios::binary);
+  char first[11] = {};
+  in.read(first, sizeof first);
+  return in.gcount() == sizeof first && std::memcmp(first, "$MeshFormat", sizeof first) == 0;
+}
+
+//------------------------------------------------------------------------------------------------
+bool vtkGmshCADMeshReader::CheckFile()
+{
+  if (!this->FileName || !*this->FileName)
+  {
+    vtkErrorMacro("No FileName set.");
+    return false;
+  }
+  const std::string problem = hcs::CheckInputFile(this->FileName);
+  if (!problem.empty())
+  {
+    vtkErrorMacro("Cannot read mesh file '" << this->FileName << "': it " << problem << ".");
+    return false;
+  }
+  // gmsh picks its reader by the first line: without "$MeshFormat" there it would run the file
+  // as a .geo script. Some extensions (.step, .stl, .gz, ...) also send it to other readers.
+  if (!CanReadFile(this->FileName))
+  {
+    vtkErrorMacro(
+      "'" << this->FileName << "' is not a Gmsh mesh file (its first line is not $MeshFormat).");
+    return false;
+  }
+  if (!HasExtension(this->FileName, ".msh"))
+  {
+    vtkErrorMacro("'" << this->FileName
+                      << "': a Gmsh mesh file must end in .msh (gmsh chooses its reader by the "
+                         "extension).");
+    return false;
+  }
+  const hcs::MshPreScanReport scan = hcs::PreScanMsh(this->FileName);
+  if (!scan.Valid)
+  {
+    vtkErrorMacro("'" << this->FileName << "' is not a valid MSH file (checked before gmsh reads "
+                      << "it): " << scan.Error << ".");
+    return false;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------------------------
+int vtkGmshCADMeshReader::RequestData(vtkInformation*,
+  vtkInformationVector**,
+  vtkInformationVector* outputVector)
+{
+  if (!this->CheckFile())
+  {
+    return 0;
+  }
+  GmshMesh mesh;
+  BlockList blocks;
+  PointArrays points;
+  std::string error;
+  if (!ReadWithGmsh(this->FileName, this->ElementDimension, mesh, blocks, error) ||
+      !IndexNodes(mesh, blocks, points, error))
+  {
+    vtkErrorMacro("'" << this->FileName << "': " << error << ".");
+    return 0;
+  }
+  FillPoints(mesh, points);
+  if (!this->ValidateClassification(points.Points,
+        points.Dimension->GetPointer(0),
+        points.EntityTag->GetPointer(0),
+        points.Parameters->GetPointer(0),
+        points.MissingParameters))
+  {
+    return 0;
+  }
+  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
+  output->SetPoints(points.Points);
+  FillCells(blocks, points, output);
+  output->GetPointData()->AddArray(points.Dimension);
+  output->GetPointData()->AddArray(points.EntityTag);
+  output->GetPointData()->AddArray(points.Parameters);
+  output->GetPointData()->AddArray(points.NodeTag);
+  return 1;
+}
+
+//------------------------------------------------------------------------------------------------
+bool vtkGmshCADMeshReader::ValidateClassification(vtkPoints* points,
+  int* dimension,
+  int* entityTag,
+  double* parameters,
+  long long missingParameters)
+{
+  if (!this->CADFileName || !*this->CADFileName)
+  {
     if (missingParameters > 0)
     {
       vtkWarningMacro("'" << this->FileName << "' stores no parametric coordinates for "
                           << missingParameters
-                          << " curve/surface nodes: they were computed by projection on '"
-                          << this->CADFileName << "'.");
+                          << " curve/surface nodes (write it with Mesh.SaveParametric = 1); "
+                             "they are (0,0) in CADParametricCoordinates.");
     }
+    return true;
   }
-  else if (missingParameters > 0)
+  std::string cadError;
+  std::unique_ptr<hcs::OCCTModel> model = hcs::OCCTModel::Load(this->CADFileName, cadError);
+  if (!model)
+  {
+    vtkErrorMacro("Cannot load CAD model '" << this->CADFileName << "': " << cadError);
+    return false;
+  }
+  const vtkIdType n = points->GetNumberOfPoints();
+  std::vector<double> xyz(static_cast<std::size_t>(3 * n));
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    points->GetPoint(i, xyz.data() + 3 * i);
+  }
+  const hcs::NodeClassificationReport report = hcs::ValidateNodeClassification(*model,
+    xyz.data(),
+    n,
+    dimension,
+    entityTag,
+    parameters,
+    missingParameters > 0,
+    hcs::InvalidParameterPolicy::Fail,
+    this->CADRelativeTolerance);
+  if (!report.Valid)
+  {
+    vtkErrorMacro("The nodes of '" << this->FileName << "' do not match the CAD model '"
+                                   << this->CADFileName << "': " << report.Summary());
+    return false;
+  }
+  if (missingParameters > 0)
   {
     vtkWarningMacro("'" << this->FileName << "' stores no parametric coordinates for "
                         << missingParameters
-                        << " curve/surface nodes (write it with Mesh.SaveParametric = 1); they "
-                           "are (0,0) in CADParametricCoordinates.");
+                        << " curve/surface nodes: they were computed by projection on '"
+                        << this->CADFileName << "'.");
   }
-
-  output->SetPoints(points);
-  output->SetCells(types, cells);
-  output->GetPointData()->AddArray(dimension);
-  output->GetPointData()->AddArray(entityTag);
-  output->GetPointData()->AddArray(parameters);
-  output->GetPointData()->AddArray(nodeTag);
-  output->GetCellData()->AddArray(elementType);
-  output->GetCellData()->AddArray(elementTag);
-  output->GetCellData()->AddArray(elementEntity);
-  return 1;
+  return true;
 }
 
 //------------------------------------------------------------------------------------------------

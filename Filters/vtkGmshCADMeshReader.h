@@ -2,9 +2,13 @@
  * @class   vtkGmshCADMeshReader
  * @brief   Reads a Gmsh mesh (.msh) with the CAD classification of its nodes.
  *
- * The file is read with the Gmsh API (not a parser of our own), so every format version gmsh
- * reads works, ASCII or binary. Every node is stored by gmsh on its lowest-dimensional model
- * entity; the output vtkUnstructuredGrid carries that classification as point data:
+ * The file is read with the Gmsh API (gmsh stays the parser), MSH 4.1 or 2.2, ASCII or binary.
+ * libgmsh 4.8 crashes on some malformed files, so it only sees a file that passed a structural
+ * pre-scan (hcsMshPreScan.h: counts, tag ranges, node and entity references, sizes against the
+ * file length); a refusal names the section and the line (or byte offset).
+ *
+ * Every node is stored by gmsh on its lowest-dimensional model entity; the output
+ * vtkUnstructuredGrid carries that classification as point data:
  *  - `CADEntityDimension` (int: 0 vertex, 1 curve, 2 surface, 3 volume interior),
  *  - `CADEntityTag` (int: gmsh's entity tag, which for a mesh of a STEP file read by gmsh is the
  *    1-based index of the entity in TopExp::MapShapes),
@@ -34,15 +38,20 @@
  * other pieces are empty: the reader does not declare CAN_HANDLE_PIECE_REQUEST, so the
  * executive runs it for piece 0 only.
  *
- * Errors (missing or unreadable file, a file gmsh cannot read as a mesh, no elements, unsupported
- * element types, CAD problems) are reported with vtkErrorMacro and fail the request; they never
- * abort the process. Gmsh is a process-wide singleton: it is initialized once, reads are
- * serialized, and each read starts from a cleared gmsh state.
+ * Errors (missing file, a FIFO, directory or device, a file that does not start with $MeshFormat
+ * or does not end in .msh, a refusal of the pre-scan, a file gmsh cannot read as a mesh, no
+ * elements, unsupported element types, CAD problems) are reported with vtkErrorMacro and fail the
+ * request with an empty output; they never abort or block the process.
+ *
+ * Gmsh is a process-wide singleton: it is initialized once, reads are serialized, and each read
+ * starts from a cleared gmsh state.
  */
 #pragma once
 
 #include "hcsFiltersModule.h" // for export macro
 #include "vtkUnstructuredGridAlgorithm.h"
+
+class vtkPoints;
 
 class HCSFILTERS_EXPORT vtkGmshCADMeshReader : public vtkUnstructuredGridAlgorithm
 {
@@ -52,7 +61,7 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// The Gmsh mesh file (.msh, any version gmsh reads). Required.
+  /// The Gmsh mesh file (.msh, MSH 4.1 or 2.2, ASCII or binary). Required.
   vtkSetStringMacro(FileName);
   vtkGetStringMacro(FileName);
   ///@}
@@ -76,8 +85,9 @@ public:
   vtkGetMacro(CADRelativeTolerance, double);
   ///@}
 
-  /// True when `path` can be opened and starts like a Gmsh mesh file ("$MeshFormat"); used by
-  /// ParaView's reader factory style checks and cheap to call.
+  /// True when `path` is a regular file whose first line starts with "$MeshFormat" (what gmsh
+  /// itself tests). Opens nothing but a regular file, so that ParaView's file dialog cannot block
+  /// on a FIFO; cheap to call.
   static bool CanReadFile(const char* path);
 
 protected:
@@ -94,6 +104,16 @@ protected:
   double CADRelativeTolerance = 1e-6;
 
 private:
+  /// FileName names a regular file that starts with $MeshFormat, ends in .msh and passes the
+  /// structural pre-scan (hcsMshPreScan.h): only then may gmsh read it.
+  bool CheckFile();
+  /// Against CADFileName, when set (parameters computed by projection where missing).
+  bool ValidateClassification(vtkPoints* points,
+    int* dimension,
+    int* entityTag,
+    double* parameters,
+    long long missingParameters);
+
   vtkGmshCADMeshReader(const vtkGmshCADMeshReader&) = delete;
   void operator=(const vtkGmshCADMeshReader&) = delete;
 };

@@ -19,7 +19,8 @@ function(hcs_add_gtests folder)
     add_executable(${name} "${source}")
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main hcs_warnings)
     target_compile_definitions(${name} PRIVATE
-      HCS_DATA_DIR="${hcs_data_dir}" HCS_TEST_OUTPUT_DIR="${hcs_test_output_dir}")
+      HCS_DATA_DIR="${hcs_data_dir}" HCS_TEST_OUTPUT_DIR="${hcs_test_output_dir}"
+      HCS_TESTING_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/Data")
     gtest_discover_tests(${name} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
       PROPERTIES LABELS ${folder})
   endforeach()
@@ -56,6 +57,10 @@ foreach(source IN LISTS hcs_vtk_tests)
   get_filename_component(name "${source}" NAME_WE)
   target_include_directories(${name} SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 endforeach()
+# The reader test checks the pre-scan's element table, a private part of the module (hidden
+# symbols): it compiles that file in.
+target_sources(TestGmshCADMeshReader PRIVATE "${PROJECT_SOURCE_DIR}/Filters/hcsMshElementTypes.cxx")
+target_include_directories(TestGmshCADMeshReader PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 
 # ---- Python tests ----------------------------------------------------------------------------
 set(hcs_pythonpath "${CMAKE_BINARY_DIR}/${hcs_python_destination}")

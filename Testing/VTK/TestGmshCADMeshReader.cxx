@@ -6,6 +6,8 @@
 // are compared with gmsh's nodal Jacobian determinants.
 #include "vtkGmshCADMeshReader.h"
 
+#include "hcsMshElementTypes.h"
+
 #include <gtest/gtest.h>
 
 #include <vtkCell.h>
@@ -23,15 +25,21 @@
 
 #include <gmsh.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <sys/stat.h>
 
 namespace
 {
@@ -654,3 +662,173 @@ TEST(GmshCADMeshReader, CanReadFile)
 }
 
 } // namespace
+
+// ---- what gmsh must never see ------------------------------------------------------------------
+
+namespace
+{
+/// The reader's error for `path`, which must be a refusal before gmsh read anything.
+std::string ExpectRefusedBeforeGmsh(const std::string& path)
+{
+  const ReadResult r = Read(path);
+  EXPECT_EQ(r.Errors, 1) << path;
+  EXPECT_NE(r.LastError.find("checked before gmsh reads it"), std::string::npos)
+    << path << ": " << r.LastError;
+  EXPECT_EQ(r.Grid->GetNumberOfCells(), 0) << path;
+  return r.LastError;
+}
+
+std::string TestingData(const std::string& name)
+{
+  return std::string(HCS_TESTING_DATA_DIR) + "/" + name;
+}
+} // namespace
+
+TEST(GmshCADMeshReader, RegressionSetOfGmshCrashers)
+{
+  // Each file crashes libgmsh 4.8 or corrupts its heap when read without the pre-scan (see
+  // make_crashers.py); expected.txt gives the section and the words the refusal must name.
+  std::ifstream manifest(TestingData("msh_crashers/expected.txt"));
+  ASSERT_TRUE(manifest.good());
+  std::string line;
+  int checked = 0;
+  while (std::getline(manifest, line))
+  {
+    if (line.empty() || line[0] == '#')
+    {
+      continue;
+    }
+    const std::size_t tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    const std::string file = line.substr(0, tab);
+    const std::string expected = line.substr(tab + 1);
+    const std::string error = ExpectRefusedBeforeGmsh(TestingData("msh_crashers/" + file));
+    EXPECT_NE(error.find(expected), std::string::npos) << file << ": " << error;
+    std::cout << "  [" << file << "] " << error.substr(error.find("): ") + 3);
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+  // gmsh was never left half-way: a good file still reads.
+  const ReadResult ok = Read(Data("tiny_box.msh"));
+  EXPECT_EQ(ok.Errors, 0) << ok.LastError;
+  EXPECT_EQ(ok.Grid->GetNumberOfCells(), 8);
+}
+
+TEST(GmshCADMeshReader, ScriptDisguisedAsMeshIsNotRun)
+{
+  // gmsh reads a file whose first line is not $MeshFormat as a .geo script, and .geo scripts
+  // run shell commands (System). A leading blank line must not be enough to get there.
+  const std::string marker = Output("script_was_run");
+  std::remove(marker.c_str());
+  const std::string path = Output("disguised_script.msh");
+  WriteFile(path, "\n$MeshFormat\n;\nSystem \"touch " + marker + "\";\n");
+  const ReadResult r = Read(path);
+  EXPECT_GE(r.Errors, 1);
+  EXPECT_FALSE(std::ifstream(marker).good()) << "gmsh ran the file as a script";
+  EXPECT_FALSE(vtkGmshCADMeshReader::CanReadFile(path.c_str()));
+}
+
+TEST(GmshCADMeshReader, SpecialFilesAreRefusedWithoutOpeningThem)
+{
+  // A FIFO would block open() forever; a directory is no mesh.
+  const std::string fifo = Output("mesh_fifo.msh");
+  std::remove(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const ReadResult fromFifo = Read(fifo);
+  EXPECT_EQ(fromFifo.Errors, 1);
+  EXPECT_NE(fromFifo.LastError.find("not a regular file"), std::string::npos) << fromFifo.LastError;
+  EXPECT_FALSE(vtkGmshCADMeshReader::CanReadFile(fifo.c_str()));
+  std::remove(fifo.c_str());
+  const ReadResult fromDirectory = Read(std::string(HCS_DATA_DIR));
+  EXPECT_NE(fromDirectory.LastError.find("is a directory"), std::string::npos)
+    << fromDirectory.LastError;
+  // gmsh chooses its reader by the extension first: a mesh named .stl would go to its STL
+  // reader, .gz to a shell command.
+  const std::string renamed = Output("tiny_box_mesh.gz");
+  std::ifstream in(Data("tiny_box.msh"), std::ios::binary);
+  WriteFile(renamed, std::string(std::istreambuf_iterator<char>(in), {}));
+  const ReadResult fromRenamed = Read(renamed);
+  EXPECT_NE(fromRenamed.LastError.find("must end in .msh"), std::string::npos)
+    << fromRenamed.LastError;
+}
+
+TEST(GmshCADMeshReader, PreScanNamesTheSectionAndLine)
+{
+  std::ifstream in(Data("tiny_box.msh"));
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);)
+  {
+    lines.push_back(l);
+  }
+  // Change one token of one line (1-based line number) and read the result.
+  auto edited = [&](std::size_t lineNumber, int token, const std::string& value)
+  {
+    std::vector<std::string> copy = lines;
+    std::istringstream fields(copy[lineNumber - 1]);
+    std::vector<std::string> tokens{ std::istream_iterator<std::string>(fields), {} };
+    tokens[static_cast<std::size_t>(token)] = value;
+    std::string joined;
+    for (const auto& t : tokens)
+    {
+      joined += (joined.empty() ? "" : " ") + t;
+    }
+    copy[lineNumber - 1] = joined;
+    std::string text;
+    for (const auto& l : copy)
+    {
+      text += l + "\n";
+    }
+    const std::string path = Output("prescan_edit.msh");
+    WriteFile(path, text);
+    return ExpectRefusedBeforeGmsh(path);
+  };
+  const std::size_t nodes =
+    static_cast<std::size_t>(std::find(lines.begin(), lines.end(), "$Nodes") - lines.begin()) + 1;
+  const std::size_t elements =
+    static_cast<std::size_t>(std::find(lines.begin(), lines.end(), "$Elements") - lines.begin()) +
+    1;
+  // The header's total, a node tag, a coordinate, a block's element type, an element's node.
+  const std::string total = edited(nodes + 1, 1, "20");
+  EXPECT_NE(total.find("$Nodes, line "), std::string::npos) << total;
+  EXPECT_NE(total.find("the 20 nodes the header announces"), std::string::npos) << total;
+  EXPECT_NE(edited(nodes + 3, 0, "-0").find("node tag"), std::string::npos);
+  EXPECT_NE(edited(nodes + 4, 1, "nan").find("not a finite number"), std::string::npos);
+  EXPECT_NE(edited(elements + 2, 2, "76").find("element type 76"), std::string::npos);
+  const std::string unknownNode = edited(lines.size() - 1, 2, "99");
+  EXPECT_NE(
+    unknownNode.find("$Elements, line " + std::to_string(lines.size() - 1)), std::string::npos)
+    << unknownNode;
+  EXPECT_NE(unknownNode.find("uses node 99"), std::string::npos) << unknownNode;
+}
+
+TEST(GmshCADMeshReader, PreScanElementTypesMatchGmsh)
+{
+  // The pre-scan's table of node counts and dimensions against gmsh's own element properties.
+  gmsh::initialize(0, nullptr, false);
+  gmsh::option::setNumber("General.Terminal", 0);
+  int compared = 0;
+  for (int type = -2; type <= 200; ++type)
+  {
+    const hcs::MshElementType* entry = hcs::FindMshElementType(type);
+    std::string name;
+    int dim = 0, order = 0, numNodes = 0, numPrimary = 0;
+    std::vector<double> local;
+    try
+    {
+      gmsh::model::mesh::getElementProperties(type, name, dim, order, numNodes, local, numPrimary);
+    }
+    catch (...)
+    {
+      // gmsh knows no such type, or cannot build its basis (some high-order prisms).
+      EXPECT_TRUE(!entry || (type >= 90 && type <= 117)) << type;
+      continue;
+    }
+    if (entry)
+    {
+      EXPECT_EQ(entry->Nodes, numNodes) << type << " " << name;
+      EXPECT_EQ(entry->Dimension, dim) << type << " " << name;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 100);
+}
