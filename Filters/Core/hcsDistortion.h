@@ -46,6 +46,11 @@ Eigen::Matrix<double, N, N> Cofactor(const Eigen::Matrix<double, N, N>& S);
 template<int N>
 bool DistortionDeterminantFactor(double sigma, double delta, double& P, double& dP, double& d2P);
 
+/// P(sigma) alone (DistortionDeterminantFactor without the derivatives: no division for
+/// sigma >= 0). Returns false (P = +inf) when h = 0.
+template<int N>
+bool DistortionDeterminantPower(double sigma, double delta, double& P);
+
 /// eta*(S) (Eq. 2; Eq. 1 when delta = 0). +inf when delta = 0 and det S <= 0.
 template<int N>
 double PointwiseDistortion(const Eigen::Matrix<double, N, N>& S, double delta);
@@ -215,10 +220,32 @@ inline bool DistortionDeterminantFactor(double sigma,
 }
 
 template<int N>
+inline bool DistortionDeterminantPower(double sigma, double delta, double& P)
+{
+  const double r = std::sqrt(sigma * sigma + 4.0 * delta * delta);
+  const double h = sigma >= 0.0 ? 0.5 * (sigma + r) : 2.0 * delta * delta / (r - sigma);
+  if (!(h > 0.0))
+  {
+    P = std::numeric_limits<double>::infinity();
+    return false;
+  }
+  if constexpr (N == 2)
+  {
+    P = 1.0 / h;
+  }
+  else
+  {
+    const double c = InverseCubeRoot(h);
+    P = c * c;
+  }
+  return true;
+}
+
+template<int N>
 inline double PointwiseDistortion(const Eigen::Matrix<double, N, N>& S, double delta)
 {
-  double P, dP, d2P;
-  if (!DistortionDeterminantFactor<N>(S.determinant(), delta, P, dP, d2P))
+  double P;
+  if (!DistortionDeterminantPower<N>(S.determinant(), delta, P))
   {
     return std::numeric_limits<double>::infinity();
   }

@@ -105,7 +105,16 @@ double LocalObjective::Derivatives(long long node,
       }
     }
   }
-  if (d == 3)
+  LiftDerivatives(g, H, gradient, hessian);
+  return value;
+}
+
+void LocalObjective::LiftDerivatives(const double* g,
+  const double* H,
+  double gradient[3],
+  double hessian[9]) const
+{
+  if (Dimension_ == 3)
   {
     for (int i = 0; i < 3; ++i)
     {
@@ -115,7 +124,7 @@ double LocalObjective::Derivatives(long long node,
     {
       hessian[i] = H[i];
     }
-    return value;
+    return;
   }
   // Lift in-plane derivatives to xyz: grad_x = P g, H_x = P H P^T with P = [e1 e2].
   const Eigen::Vector3d* e[2] = { &Plane_->U, &Plane_->V };
@@ -138,7 +147,6 @@ double LocalObjective::Derivatives(long long node,
       hessian[3 * i + j] = sum;
     }
   }
-  return value;
 }
 
 double LocalObjective::GlobalValue() const

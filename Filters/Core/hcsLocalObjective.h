@@ -55,6 +55,19 @@ public:
 
   int ElementCoordinateDimension() const { return Dimension_; }
 
+  /// xyz gradient and Hessian from the derivatives in element coordinates (g, H: Dimension and
+  /// Dimension^2 doubles): a copy for volume meshes, grad_x = P g and H_x = P H P^T for planar
+  /// ones.
+  void LiftDerivatives(const double* g,
+    const double* H,
+    double gradient[3],
+    double hessian[9]) const;
+
+  const SmoothingMesh& Mesh() const { return *Mesh_; }
+  const SmoothingTopology& Topology() const { return *Topology_; }
+  /// The working coordinates, ElementCoordinateDimension() doubles per node.
+  const double* Coordinates() const { return Coordinates_; }
+
 private:
   const SmoothingMesh* Mesh_;
   const SmoothingTopology* Topology_;

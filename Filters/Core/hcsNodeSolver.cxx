@@ -1,8 +1,11 @@
 #include "hcsNodeSolver.h"
 
+#include "hcsNodeStencil.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 
 namespace hcs
 {
@@ -235,8 +238,9 @@ struct SurfaceMap
   }
 };
 
-// f_v composed with a parameterization: the problem MinimizeNewton solves.
-template<class Map>
+// f_v composed with a parameterization: the problem MinimizeNewton solves. Objective is a
+// LocalObjective (with the node's index) or the NodeStencil of the visit.
+template<class Map, class Objective = NodeStencil>
 class MappedObjective
 {
 public:
@@ -244,8 +248,8 @@ public:
   using Vector = Eigen::Matrix<double, Unknowns, 1>;
   using Matrix = Eigen::Matrix<double, Unknowns, Unknowns>;
 
-  MappedObjective(const LocalObjective& objective, long long node, const Map& map)
-    : Objective(objective)
+  MappedObjective(const Objective& objective, long long node, const Map& map)
+    : Objective_(objective)
     , Node(node)
     , Parameterization_(map)
   {
@@ -258,7 +262,7 @@ public:
   double Value(const Vector& q, double x[3]) const
   {
     Parameterization_.Point(q, x);
-    return Objective.Value(Node, x);
+    return Evaluate(x);
   }
 
   // The chain rule of Eq. (9)-(10) and (12)-(13):
@@ -273,7 +277,7 @@ public:
     Parameterization_.Derivatives(q, x, J, D2);
     double gx[3];
     double hx[9];
-    const double value = Objective.Derivatives(Node, x, gx, hx);
+    const double value = EvaluateDerivatives(x, gx, hx);
     const Eigen::Map<const Eigen::Vector3d> gradient(gx);
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> hessian(hx);
     g = J.transpose() * gradient;
@@ -287,7 +291,30 @@ public:
   }
 
 private:
-  const LocalObjective& Objective;
+  double Evaluate(const double x[3]) const
+  {
+    if constexpr (std::is_same_v<Objective, NodeStencil>)
+    {
+      return Objective_.Value(x);
+    }
+    else
+    {
+      return Objective_.Value(Node, x);
+    }
+  }
+  double EvaluateDerivatives(const double x[3], double gx[3], double hx[9]) const
+  {
+    if constexpr (std::is_same_v<Objective, NodeStencil>)
+    {
+      return Objective_.Derivatives(x, gx, hx);
+    }
+    else
+    {
+      return Objective_.Derivatives(Node, x, gx, hx);
+    }
+  }
+
+  const Objective& Objective_;
   long long Node;
   Map Parameterization_;
 };
@@ -303,14 +330,17 @@ NodeSolveResult Solve(const LocalObjective& objective,
   double localSize,
   const NewtonOptions& options)
 {
+  // Every evaluation of the visit goes through the node's stencil (set up once, see
+  // hcsNodeStencil.h).
+  const NodeStencil stencil(objective, node, position);
   NodeSolveResult result;
-  result.InitialValue = objective.Value(node, position);
+  result.InitialValue = stencil.Value(position);
   result.FinalValue = result.InitialValue;
   for (int k = 0; k < 3; ++k)
   {
     result.Position[k] = position[k];
   }
-  const MappedObjective<Map> problem(objective, node, map);
+  const MappedObjective<Map> problem(stencil, node, map);
   if (!problem.Normalize(q))
   {
     return result; // the stored parameters are outside the domain: leave the node alone
@@ -320,7 +350,7 @@ NodeSolveResult Solve(const LocalObjective& objective,
   problem.Parameterization().Point(q, x);
   if (x[0] != position[0] || x[1] != position[1] || x[2] != position[2])
   {
-    value = objective.Value(node, x); // the parameters' image is not bit-identical: re-evaluate
+    value = stencil.Value(x); // the parameters' image is not bit-identical: re-evaluate
   }
   result.Statistics = MinimizeNewton(problem, q, value, x, localSize, options);
   if (result.Statistics.Iterations > 0 && value < result.InitialValue)
@@ -598,7 +628,7 @@ double CurveObjectiveDerivatives(const LocalObjective& objective,
   double& derivative,
   double& secondDerivative)
 {
-  const MappedObjective<CurveMap> problem(
+  const MappedObjective<CurveMap, LocalObjective> problem(
     objective, node, CurveMap{ &geometry, tag, geometry.CurveRange(tag) });
   Eigen::Matrix<double, 1, 1> q;
   q(0) = t;
@@ -621,7 +651,7 @@ double SurfaceObjectiveDerivatives(const LocalObjective& objective,
   double gradient[2],
   double hessian[4])
 {
-  const MappedObjective<SurfaceMap> problem(objective,
+  const MappedObjective<SurfaceMap, LocalObjective> problem(objective,
     node,
     SurfaceMap{ &geometry, tag, geometry.SurfaceURange(tag), geometry.SurfaceVRange(tag) });
   const Eigen::Vector2d q(u, v);

@@ -775,6 +775,13 @@ TEST(NodeSolver, SurfaceNodeOutsideTrimmedFaceMovesBackInside)
 
 // ---- the objective never increases ---------------------------------------------------------
 
+// A visit evaluates f_v through its NodeStencil (hcsNodeStencil.h): algebraically the same
+// function as LocalObjective, rounded differently, hence equal to a relative 1e-12.
+void ExpectSameObjective(double visit, double direct)
+{
+  EXPECT_NEAR(visit, direct, 1e-12 * std::abs(direct));
+}
+
 TEST(NodeSolver, VisitNeverIncreasesObjectiveOnRandomConfigurations)
 {
   std::mt19937 random(7);
@@ -807,12 +814,12 @@ TEST(NodeSolver, VisitNeverIncreasesObjectiveOnRandomConfigurations)
         0.5,
         Options());
       ASSERT_LE(r.FinalValue, r.InitialValue);
-      ASSERT_EQ(r.InitialValue, problem->Objective->Value(0, problem->Point(0)));
+      ExpectSameObjective(r.InitialValue, problem->Objective->Value(0, problem->Point(0)));
       if (r.Moved)
       {
         ++moved;
         ASSERT_LT(r.FinalValue, r.InitialValue);
-        ASSERT_EQ(r.FinalValue, problem->Objective->Value(0, r.Position));
+        ExpectSameObjective(r.FinalValue, problem->Objective->Value(0, r.Position));
         const Vec3 x = cylinder.SurfacePoint(1, r.Parameters[0], r.Parameters[1]);
         ASSERT_EQ(Distance(r.Position, x), 0.0);
         ASSERT_GE(r.Parameters[0], 0.0);
@@ -843,7 +850,7 @@ TEST(NodeSolver, VisitNeverIncreasesObjectiveOnRandomConfigurations)
       {
         ++moved;
         ASSERT_LT(r.FinalValue, r.InitialValue);
-        ASSERT_EQ(r.FinalValue, problem->Objective->Value(0, r.Position));
+        ExpectSameObjective(r.FinalValue, problem->Objective->Value(0, r.Position));
         ASSERT_EQ(Distance(r.Position, circle.CurvePoint(1, r.Parameters[0])), 0.0);
       }
       else
