@@ -2,6 +2,7 @@
 
 #include "hcsCurveBracket.h"
 #include "hcsLocalObjective.h"
+#include "hcsMeshReordering.h"
 #include "hcsMeshState.h"
 #include "hcsNodeClassification.h"
 #include "hcsNodeColouring.h"
@@ -599,7 +600,10 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     return result;
   }
 
-  SmootherRun run(mesh, Geometry_, Options_, nodes);
+  // Nodes and cells numbered along a Hilbert curve while the mesh is smoothed, for memory
+  // locality; the caller's numbering is restored on every way out (hcsMeshReordering.h).
+  const ScopedMeshReordering reordering(mesh);
+  SmootherRun run(mesh, Geometry_, Options_, CollectStageNodes(mesh, Options_));
   // Sweep 0: the input state, its objective with the delta the first sweep will use.
   double delta = ChooseDelta(Options_, run.Evaluate(false));
   run.SetDelta(delta);

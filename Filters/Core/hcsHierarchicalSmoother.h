@@ -80,7 +80,9 @@ public:
   /// the calling thread after each colour of nodes once 256 visits have passed since the last
   /// call, with a non-decreasing fraction in [0, 1]; returning false aborts after the current
   /// colour (the mesh stays valid: every node is either fully updated or untouched).
-  /// Nodes of dimension 0 and frozen nodes are never written.
+  /// Nodes of dimension 0 and frozen nodes are never written. While it runs, Run renumbers the
+  /// mesh in place for memory locality (hcsMeshReordering.h) and restores the caller's numbering
+  /// before it returns: the progress callback must not read the mesh.
   SmootherResult Run(SmoothingMesh& mesh, const std::function<bool(double)>& progress = {}) const;
 
   const SmootherOptions& Options() const { return Options_; }
