@@ -1,0 +1,270 @@
+"""The figures of Scripts/benchmark (run with /usr/bin/python3; Scripts/benchmark builds first).
+
+For every case it runs hcsmooth one process at a time and prints wall time (reading, smoothing
+and writing), smoothing time, sweeps, node visits (and full-sweep equivalents), visits per
+second, minimum and mean quality, inverted cells and peak memory; with 1 and 2 threads it checks
+that the nodes are bit-identical and prints the speed-up. With --peers it runs Mesquite's shape
+improver and untangle3d (built outside the project, see /work/shared/peers/README.md or any
+build of trilinos/mesquite with a ShapeImprover driver and of ssloy/invertible-maps) on the same
+meshes and prints their figures and our time ratios. The last table names every target of the
+performance issue with the measured figure. A benchmark: it prints, it never fails on a number.
+
+    Scripts/benchmark [--propeller-1m] [--peers] [--cases gear,bracket,...] [--threads 1,2]
+                      [--repeat N] [--objective-options] [--keep DIR]
+    peers: MSQ_DRIVER=/path/msq_driver UNTANGLE3D=/path/untangle3d Scripts/benchmark --peers
+"""
+import argparse
+import csv
+import os
+import re
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DATA = os.path.join(ROOT, "Data")
+GENERATED = os.path.join(DATA, "generated")
+HCSMOOTH = os.path.join(ROOT, "build", "bin", "hcsmooth")
+PEER_MESHES = os.path.join(ROOT, "Scripts", "peer_meshes.py")
+
+# name: (mesh, CAD, extra hcsmooth flags, untangled reference mesh for untangle3d or None)
+CASES = {
+    "gear": ("gear_half_randomized.msh", "gear_half.step", [], None),
+    "bracket": ("generated/bracket_tangled.msh", "generated/bracket.step", [],
+                "generated/bracket.msh"),
+    "propeller": ("propeller.msh", "propeller.step", [], "propeller.msh"),
+    "propeller-fixed": ("propeller.msh", "propeller.step", ["--fixed-boundary"], "propeller.msh"),
+    "propeller-1m": ("generated/propeller_1M.vtu", "propeller.step", [],
+                     "generated/propeller_1M.vtu"),
+}
+DEFAULT_CASES = ["gear", "bracket", "propeller", "propeller-fixed"]
+
+
+def run(command, env=None, capture=True):
+    """Runs command under /usr/bin/time; returns (wall seconds, peak MiB, stdout)."""
+    timing = os.path.join(OUT, "time.txt")
+    full = ["/usr/bin/time", "-f", "%e %M", "-o", timing] + command
+    result = subprocess.run(full, stdout=subprocess.PIPE if capture else None,
+                            stderr=subprocess.PIPE, text=True, env=env)
+    if result.returncode != 0:
+        sys.stderr.write(result.stderr)
+        raise RuntimeError("failed: %s" % " ".join(command))
+    with open(timing) as f:
+        seconds, kib = f.read().split()[-2:]
+    return float(seconds), float(kib) / 1024, (result.stdout or "") + result.stderr
+
+
+def history(path):
+    rows = list(csv.DictReader(open(path)))
+    return [{k: float(v) for k, v in r.items()} for r in rows]
+
+
+def ensure_generated(names):
+    """Writes the benchmark meshes that are not committed (Data/generated/)."""
+    os.makedirs(GENERATED, exist_ok=True)
+    if "bracket" in names and not os.path.exists(os.path.join(GENERATED, "bracket_tangled.msh")):
+        subprocess.run(["/usr/bin/python3", os.path.join(DATA, "Scripts", "make_bracket.py")],
+                       check=True, stdout=subprocess.DEVNULL)
+    if "propeller-1m" in names:
+        msh = os.path.join(GENERATED, "propeller_1M.msh")
+        vtu = os.path.join(GENERATED, "propeller_1M.vtu")
+        if not os.path.exists(msh):
+            subprocess.run(["/usr/bin/python3", os.path.join(DATA, "Scripts", "make_propeller.py"),
+                            "--size", "0.0093", "--output", msh], check=True,
+                           stdout=subprocess.DEVNULL)
+        if not os.path.exists(vtu):
+            # The 1M case reads a .vtu (as the issue measured it): hcsmooth with no sweep writes
+            # the mesh with its classification arrays.
+            subprocess.run([HCSMOOTH, msh, "--cad", os.path.join(DATA, "propeller.step"), "-o",
+                            vtu, "--max-sweeps", "0", "-q"], check=True, stderr=subprocess.DEVNULL)
+
+
+def grid_mebibytes(path):
+    """vtkUnstructuredGrid::GetActualMemorySize of the mesh as read (the issue's 'input grid')."""
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+    reader = vtkXMLUnstructuredGridReader()
+    reader.SetFileName(path)
+    reader.Update()
+    return reader.GetOutput().GetActualMemorySize() / 1024.0
+
+
+def read_points(vtu):
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+    reader = vtkXMLUnstructuredGridReader()
+    reader.SetFileName(vtu)
+    reader.Update()
+    return numpy_support.vtk_to_numpy(reader.GetOutput().GetPoints().GetData()).copy()
+
+
+def smooth(name, threads, extra=(), tag=""):
+    mesh, cad, flags, _ = CASES[name]
+    out = os.path.join(OUT, "%s-t%d%s.vtu" % (name, threads, tag))
+    csv_path = out[:-4] + ".csv"
+    command = [HCSMOOTH, os.path.join(DATA, mesh), "--cad", os.path.join(DATA, cad), "-o", out,
+               "--history", csv_path, "--threads", str(threads), "-q"] + flags + list(extra)
+    wall, peak, _ = run(command)
+    h = history(csv_path)
+    visits = sum(r["NodeVisits"] for r in h[1:])
+    full = max(r["NodeVisits"] for r in h[1:]) if len(h) > 1 else 0
+    return {"case": name, "threads": threads, "wall": wall, "peak": peak,
+            "smoothing": h[-1]["Seconds"], "sweeps": len(h) - 1, "visits": visits,
+            "sweep_equivalents": visits / full if full else 0.0,
+            "rate": visits / h[-1]["Seconds"] if h[-1]["Seconds"] > 0 else float("nan"),
+            "min": h[-1]["MinimumQuality"], "mean": h[-1]["MeanQuality"],
+            "inverted": int(h[-1]["InvertedCount"]), "output": out, "history": h}
+
+
+def quality_of(vtu, cad):
+    """(minimum, mean, inverted) of a mesh by `hcsmooth --dry-run` (the project's measure)."""
+    text = subprocess.run([HCSMOOTH, vtu, "--cad", cad, "--dry-run"], check=True,
+                          stdout=subprocess.PIPE, text=True).stdout
+    value = lambda key: float(re.search(r"^%s\s+(\S+)" % key, text, re.M).group(1))
+    return value("minimum"), value("mean"), int(value("inverted elem."))
+
+
+def peer_runs(name, template):
+    """Mesquite's shape improver and untangle3d on the mesh of case `name` (template: the .vtu
+    hcsmooth wrote with no sweep, i.e. the input with its arrays). Returns result rows."""
+    mesh, cad, flags, reference = CASES[name]
+    cad = os.path.join(DATA, cad)
+    rows = []
+    msq = os.environ.get("MSQ_DRIVER")
+    if msq and os.path.exists(msq):
+        vtk_in = os.path.join(OUT, name + "-in.vtk")
+        vtk_out = os.path.join(OUT, name + "-msq.vtk")
+        subprocess.run(["/usr/bin/python3", PEER_MESHES, "to-vtk", template, vtk_in], check=True)
+        wall, peak, text = run([msq, vtk_in, vtk_out, "--shape"])
+        solve = float(re.search(r"TIMES read \S+ untangle \S+ shape (\S+)", text).group(1))
+        back = os.path.join(OUT, name + "-msq.vtu")
+        subprocess.run(["/usr/bin/python3", PEER_MESHES, "back", template, vtk_out, back],
+                       check=True)
+        rows.append(("Mesquite shape", wall, solve, peak) + quality_of(back, cad))
+    untangle = os.environ.get("UNTANGLE3D")
+    if untangle and os.path.exists(untangle) and reference is not None:
+        init = os.path.join(OUT, name + "-init.mesh")
+        ref = os.path.join(OUT, name + "-ref.mesh")
+        result = os.path.join(OUT, name + "-untangle.mesh")
+        subprocess.run(["/usr/bin/python3", PEER_MESHES, "to-medit", template, init], check=True)
+        ref_vtu = reference_vtu(name, reference, cad)
+        subprocess.run(["/usr/bin/python3", PEER_MESHES, "to-medit", ref_vtu, ref], check=True)
+        env = dict(os.environ, OMP_NUM_THREADS="2")
+        wall, peak, text = run([untangle, init, ref, result], env=env)
+        found = re.search(r"running time: (\S+) s", text)
+        solve = float(found.group(1)) if found else float("nan")
+        back = os.path.join(OUT, name + "-untangle.vtu")
+        subprocess.run(["/usr/bin/python3", PEER_MESHES, "back", template, result, back],
+                       check=True)
+        rows.append(("untangle3d (2 threads)", wall, solve, peak) + quality_of(back, cad))
+    return rows
+
+
+def reference_vtu(name, reference, cad):
+    if reference.endswith(".vtu"):
+        return os.path.join(DATA, reference)
+    out = os.path.join(OUT, name + "-reference.vtu")
+    subprocess.run([HCSMOOTH, os.path.join(DATA, reference), "--cad", cad, "-o", out,
+                    "--max-sweeps", "0", "-q"], check=True, stderr=subprocess.DEVNULL)
+    return out
+
+
+def input_vtu(name):
+    mesh, cad, _, _ = CASES[name]
+    if mesh.endswith(".vtu"):
+        return os.path.join(DATA, mesh)
+    out = os.path.join(OUT, name + "-input.vtu")
+    subprocess.run([HCSMOOTH, os.path.join(DATA, mesh), "--cad", os.path.join(DATA, cad), "-o",
+                    out, "--max-sweeps", "0", "-q"], check=True, stderr=subprocess.DEVNULL)
+    return out
+
+
+def print_table(title, header, rows, formats):
+    print("\n" + title)
+    widths = [max(len(h), 10) for h in header]
+    print("  ".join(h.rjust(w) if i else h.ljust(24) for i, (h, w) in enumerate(zip(header, widths))))
+    for row in rows:
+        cells = []
+        for i, (value, fmt, w) in enumerate(zip(row, formats, widths)):
+            text = fmt % value if not isinstance(value, str) else value
+            cells.append(text.ljust(24) if i == 0 else text.rjust(w))
+        print("  ".join(cells))
+
+
+def main():
+    global OUT
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--propeller-1m", action="store_true", help="add the ~1M-tet propeller")
+    ap.add_argument("--peers", action="store_true", help="run MSQ_DRIVER and UNTANGLE3D too")
+    ap.add_argument("--cases", default=None, help="comma-separated case names")
+    ap.add_argument("--threads", default="1,2", help="thread counts to run (default 1,2)")
+    ap.add_argument("--repeat", type=int, default=1, help="runs per thread count (best kept)")
+    ap.add_argument("--keep", default=os.path.join(ROOT, "build", "benchmark"),
+                    help="folder for outputs (default build/benchmark)")
+    args = ap.parse_args()
+    OUT = args.keep
+    os.makedirs(OUT, exist_ok=True)
+    names = args.cases.split(",") if args.cases else list(DEFAULT_CASES)
+    if args.propeller_1m and "propeller-1m" not in names:
+        names.append("propeller-1m")
+    threads = [int(t) for t in args.threads.split(",")]
+    ensure_generated(names)
+
+    results = {}
+    for name in names:
+        for t in threads:
+            best = None
+            for _ in range(args.repeat):
+                r = smooth(name, t)
+                best = r if best is None or r["smoothing"] < best["smoothing"] else best
+            results[(name, t)] = best
+    rows = []
+    for (name, t), r in results.items():
+        rows.append((name, t, r["wall"], r["smoothing"], r["sweeps"], r["sweep_equivalents"],
+                     r["rate"], r["min"], r["mean"], r["inverted"], r["peak"]))
+    print_table("hcsmooth (wall: reading + smoothing + writing; visits/s over the smoothing time)",
+                ["case", "threads", "wall s", "smooth s", "sweeps", "sweep eq.", "visits/s",
+                 "min q", "mean q", "inverted", "peak MiB"],
+                rows, ["%s", "%d", "%.2f", "%.2f", "%d", "%.1f", "%.0f", "%.4f", "%.4f", "%d",
+                       "%.0f"])
+
+    if 1 in threads and len(threads) > 1:
+        scaling = []
+        for name in names:
+            base = results[(name, 1)]
+            for t in threads[1:]:
+                r = results[(name, t)]
+                same = np.array_equal(read_points(base["output"]), read_points(r["output"]))
+                scaling.append((name, t, base["smoothing"] / r["smoothing"],
+                                "identical" if same else "DIFFERENT"))
+        print_table("thread scaling (smoothing time with 1 thread / with N threads)",
+                    ["case", "threads", "speed-up", "nodes vs 1 thread"], scaling,
+                    ["%s", "%d", "%.2f", "%s"])
+
+    if args.peers:
+        peer_rows = []
+        for name in names:
+            ours = results[(name, max(threads))]
+            peer_rows.append(("hcsmooth %s (%d thr.)" % (name, ours["threads"]), ours["wall"],
+                              ours["smoothing"], ours["peak"], ours["min"], ours["mean"],
+                              ours["inverted"], "", ""))
+            for label, wall, solve, peak, qmin, qmean, inv in peer_runs(name, input_vtu(name)):
+                peer_rows.append(("  " + label, wall, solve, peak, qmin, qmean, inv,
+                                  "%.2f" % (solve / ours["smoothing"]),
+                                  "%.2f" % (wall / ours["wall"])))
+        print_table("peers on the same meshes (solve: the optimizer's own time; ratio = peer / "
+                    "hcsmooth, > 1: hcsmooth faster)",
+                    ["mesh / tool", "wall s", "solve s", "peak MiB", "min q", "mean q",
+                     "inverted", "solve ratio", "wall ratio"], peer_rows,
+                    ["%s", "%.2f", "%.2f", "%.0f", "%.4f", "%.4f", "%d", "%s", "%s"])
+
+    if "propeller-1m" in names:
+        r = results[("propeller-1m", max(threads))]
+        grid = grid_mebibytes(os.path.join(DATA, CASES["propeller-1m"][0]))
+        print("\n1M-tet propeller: %.2f s wall (target <= 15 s), peak %.0f MiB = %.2f x the input "
+              "grid's %.0f MiB (target <= 2)" % (r["wall"], r["peak"], r["peak"] / grid, grid))
+
+
+if __name__ == "__main__":
+    main()
