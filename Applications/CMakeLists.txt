@@ -1,5 +1,7 @@
 # hcsmooth: the smoother from the command line (see hcsmooth.cxx for the usage).
-add_executable(hcsmooth hcsmooth.cxx)
+# hcsFileChecks.cxx is a private helper of the VTK module (hidden symbols): compiled in.
+add_executable(hcsmooth hcsmooth.cxx "${PROJECT_SOURCE_DIR}/Filters/hcsFileChecks.cxx")
+target_include_directories(hcsmooth PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 target_link_libraries(hcsmooth PRIVATE
   HierarchicalCADSmoother::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOCore VTK::IOXML

@@ -2,19 +2,23 @@
 //
 //   hcsmooth input.{vtu,msh} --cad model.step -o output.vtu [options]
 //
-// Prints the quality table (the rows of the paper's Table 1) before and after, and exits with a
+// Prints the quality table (the rows of the paper's Table 1) before and after. Everything that
+// can be checked before the work is checked first (input and CAD are regular files, the outputs
+// can be written and are not the input), and the outputs are written atomically (a temporary file
+// renamed into place), so a failure never leaves a half file or a clobbered one. Exits with a
 // non-zero code on any failure, so that scripts can rely on it.
+#include "hcsFileChecks.h"
 #include "vtkGmshCADMeshReader.h"
 #include "vtkHierarchicalCADSmoother.h"
 #include "vtkMeshDistortionQuality.h"
 
-#include <vtkCellData.h>
 #include <vtkCellTypes.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDelimitedTextWriter.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
+#include <vtkOutputWindow.h>
 #include <vtkSmartPointer.h>
 #include <vtkTable.h>
 #include <vtkUnsignedCharArray.h>
@@ -23,6 +27,7 @@
 #include <vtkXMLUnstructuredGridWriter.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -37,12 +42,13 @@ const char* const Usage =
   R"(usage: hcsmooth INPUT --cad CAD -o OUTPUT [options]
 
 Untangles and smooths INPUT (.vtu with the CADEntityDimension, CADEntityTag and
-CADParametricCoordinates point arrays, or a Gmsh .msh 4.1 file) while curve and surface nodes
-slide on the CAD model CAD (.step/.stp, .iges/.igs, .brep/.brp). Writes OUTPUT (.vtu).
+CADParametricCoordinates point arrays, or a Gmsh .msh 4.1/2.2 file) while curve and surface
+nodes slide on the CAD model CAD (.step/.stp, .iges/.igs, .brep/.brp). Writes OUTPUT (.vtu).
 
 options:
   --cad FILE            the CAD model (required)
   -o, --output FILE     the smoothed mesh, VTK XML .vtu (required unless --dry-run)
+  --force               allow OUTPUT to be the INPUT file (it is replaced)
   --tolerance X         stop when max displacement / local size < X (default 1e-2)
   --max-sweeps N        at most N sweeps (default 100)
   --delta X             fixed regularization delta (default: automatic)
@@ -54,67 +60,35 @@ options:
   --threads N           threads (default 0: every core; the result does not depend on it)
   --history FILE        write the convergence history (one row per sweep) as CSV
   --dry-run             print the input's quality table and stop
-  -q, --quiet           print only errors
+  -q, --quiet           print only errors and warnings
   -h, --help            this text
+
+exit codes: 0 success, 1 failure (nothing written), 2 bad command line
 )";
+
+enum ExitCode
+{
+  Success = 0,
+  Failure = 1,
+  BadCommandLine = 2
+};
+
+struct Options
+{
+  std::string Input, CAD, Output, History;
+  double Tolerance = 1e-2;
+  double Delta = -1.0;
+  int MaximumSweeps = 100;
+  int Threads = 0;
+  bool Curves = true, Surfaces = true, Volume = true, Reproject = false;
+  bool DryRun = false, Quiet = false, Force = false;
+};
 
 struct Statistics
 {
   long long Count = 0, Inverted = 0;
   double Minimum = 0, Maximum = 0, Mean = 0, Deviation = 0;
 };
-
-/// The Table-1 row the quality filter (vtkMeshDistortionQuality, also run inside the smoother)
-/// stored as field data: Count, Inverted, Minimum, Maximum, Mean, StandardDeviation.
-Statistics Summarize(vtkUnstructuredGrid* grid)
-{
-  Statistics s;
-  vtkDataArray* row = grid->GetFieldData()->GetArray("AllCellsQualityStatistics");
-  if (!row || row->GetNumberOfComponents() < 6)
-  {
-    return s;
-  }
-  s.Count = static_cast<long long>(row->GetComponent(0, 0));
-  s.Inverted = static_cast<long long>(row->GetComponent(0, 1));
-  s.Minimum = row->GetComponent(0, 2);
-  s.Maximum = row->GetComponent(0, 3);
-  s.Mean = row->GetComponent(0, 4);
-  s.Deviation = row->GetComponent(0, 5);
-  return s;
-}
-
-void PrintTable(const Statistics& before, const Statistics* after)
-{
-  std::printf("%-16s %12s", "", "input");
-  if (after)
-  {
-    std::printf(" %12s", "smoothed");
-  }
-  std::printf("\n");
-  auto row = [&](const char* name, double a, double b, bool integer)
-  {
-    if (integer)
-    {
-      std::printf("%-16s %12.0f", name, a);
-      if (after)
-        std::printf(" %12.0f", b);
-    }
-    else
-    {
-      std::printf("%-16s %12.4f", name, a);
-      if (after)
-        std::printf(" %12.4f", b);
-    }
-    std::printf("\n");
-  };
-  const Statistics& b = after ? *after : before;
-  row("elements", double(before.Count), double(b.Count), true);
-  row("inverted elem.", double(before.Inverted), double(b.Inverted), true);
-  row("minimum", before.Minimum, b.Minimum, false);
-  row("maximum", before.Maximum, b.Maximum, false);
-  row("mean", before.Mean, b.Mean, false);
-  row("deviation", before.Deviation, b.Deviation, false);
-}
 
 bool EndsWith(const std::string& s, const char* suffix)
 {
@@ -128,20 +102,65 @@ bool EndsWith(const std::string& s, const char* suffix)
   return tail == suffix;
 }
 
-/// Counts error events of an algorithm: VTK's readers report some failures only that way.
-class ErrorCounter : public vtkCommand
+// ---- messages ------------------------------------------------------------------------------
+
+/// VTK's "ERROR: In file.cxx, line 12\nvtkClass (0x...): text\n\n" without the location.
+std::string MessageText(const char* vtkMessage)
+{
+  std::string text = vtkMessage ? vtkMessage : "";
+  const std::size_t at = text.find("): ");
+  if (at != std::string::npos)
+  {
+    text = text.substr(at + 3);
+  }
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+  {
+    text.pop_back();
+  }
+  return text;
+}
+
+/// Prints the errors and warnings of an algorithm as "hcsmooth: error: ..." and counts them.
+class MessagePrinter : public vtkCommand
 {
 public:
-  static ErrorCounter* New() { return new ErrorCounter; }
-  void Execute(vtkObject*, unsigned long, void* data) override
+  static MessagePrinter* New() { return new MessagePrinter; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
   {
-    ++this->Count;
-    if (data)
-    {
-      std::cerr << "hcsmooth: " << static_cast<const char*>(data);
-    }
+    const bool error = event == vtkCommand::ErrorEvent;
+    this->Errors += error ? 1 : 0;
+    std::cerr << "hcsmooth: " << (error ? "error: " : "warning: ")
+              << MessageText(static_cast<const char*>(data)) << "\n";
   }
-  int Count = 0;
+  void Watch(vtkObject* object)
+  {
+    object->AddObserver(vtkCommand::ErrorEvent, this);
+    object->AddObserver(vtkCommand::WarningEvent, this);
+  }
+  int Errors = 0;
+};
+
+/// The messages of objects nobody observes (the executive, filters inside the smoother): the
+/// executive's dump of a failed request repeats an error already printed, so it is dropped.
+class OutputWindow : public vtkOutputWindow
+{
+public:
+  static OutputWindow* New() { return new OutputWindow; }
+  void DisplayText(const char* text) override
+  {
+    const std::string message = text ? text : "";
+    if (message.find("returned failure for request") != std::string::npos)
+    {
+      return;
+    }
+    const MessageTypes type = this->GetCurrentMessageType();
+    std::cerr << "hcsmooth: "
+              << (type == MESSAGE_TYPE_ERROR ? "error: "
+                   : type == MESSAGE_TYPE_WARNING || type == MESSAGE_TYPE_GENERIC_WARNING
+                     ? "warning: "
+                     : "")
+              << MessageText(text) << "\n";
+  }
 };
 
 /// Prints progress on one line of stderr, at most every half second.
@@ -166,16 +185,12 @@ public:
   }
   std::chrono::steady_clock::time_point Last{};
 };
-} // namespace
 
-int main(int argc, char* argv[])
+// ---- command line ----------------------------------------------------------------------------
+
+/// Fills `options`; returns -1 to go on, or the exit code (help, bad command line).
+int ParseArguments(int argc, char* argv[], Options& o)
 {
-  std::string input, cad, output, historyFile;
-  double tolerance = 1e-2, delta = -1.0;
-  int maximumSweeps = 100;
-  int threads = 0;
-  bool curves = true, surfaces = true, volume = true, reproject = false, dryRun = false,
-       quiet = false;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -184,7 +199,7 @@ int main(int argc, char* argv[])
       if (i + 1 >= argc)
       {
         std::cerr << "hcsmooth: " << name << " needs a value\n";
-        std::exit(2);
+        std::exit(BadCommandLine);
       }
       return argv[++i];
     };
@@ -196,7 +211,7 @@ int main(int argc, char* argv[])
       if (end == text || *end != '\0' || !std::isfinite(x))
       {
         std::cerr << "hcsmooth: " << name << " needs a number, got '" << text << "'\n";
-        std::exit(2);
+        std::exit(BadCommandLine);
       }
       return x;
     };
@@ -206,115 +221,218 @@ int main(int argc, char* argv[])
       if (x != std::floor(x) || x < 0 || x > 1e6)
       {
         std::cerr << "hcsmooth: " << name << " needs a whole number in [0, 1e6], got " << x << "\n";
-        std::exit(2);
+        std::exit(BadCommandLine);
       }
       return static_cast<int>(x);
     };
     if (arg == "-h" || arg == "--help")
     {
       std::cout << Usage;
-      return 0;
+      return Success;
     }
     else if (arg == "--cad")
-      cad = value("--cad");
+      o.CAD = value("--cad");
     else if (arg == "-o" || arg == "--output")
-      output = value("--output");
+      o.Output = value("--output");
+    else if (arg == "--force")
+      o.Force = true;
     else if (arg == "--tolerance")
-      tolerance = number("--tolerance");
+      o.Tolerance = number("--tolerance");
     else if (arg == "--max-sweeps")
-      maximumSweeps = integer("--max-sweeps");
+      o.MaximumSweeps = integer("--max-sweeps");
     else if (arg == "--threads")
-      threads = integer("--threads");
+      o.Threads = integer("--threads");
     else if (arg == "--delta")
     {
-      delta = number("--delta");
-      if (delta < 0)
+      o.Delta = number("--delta");
+      if (o.Delta < 0)
       {
         std::cerr << "hcsmooth: --delta must not be negative\n";
-        return 2;
+        return BadCommandLine;
       }
     }
     else if (arg == "--fixed-boundary")
-      curves = surfaces = false;
+      o.Curves = o.Surfaces = false;
     else if (arg == "--no-curves")
-      curves = false;
+      o.Curves = false;
     else if (arg == "--no-surfaces")
-      surfaces = false;
+      o.Surfaces = false;
     else if (arg == "--no-volume")
-      volume = false;
+      o.Volume = false;
     else if (arg == "--reproject")
-      reproject = true;
+      o.Reproject = true;
     else if (arg == "--history")
-      historyFile = value("--history");
+      o.History = value("--history");
     else if (arg == "--dry-run")
-      dryRun = true;
+      o.DryRun = true;
     else if (arg == "-q" || arg == "--quiet")
-      quiet = true;
+      o.Quiet = true;
     else if (!arg.empty() && arg[0] == '-')
     {
       std::cerr << "hcsmooth: unknown option " << arg << "\n" << Usage;
-      return 2;
+      return BadCommandLine;
     }
-    else if (input.empty())
-      input = arg;
+    else if (o.Input.empty())
+      o.Input = arg;
     else
     {
-      std::cerr << "hcsmooth: more than one input file (" << input << ", " << arg << ")\n";
-      return 2;
+      std::cerr << "hcsmooth: more than one input file (" << o.Input << ", " << arg << ")\n";
+      return BadCommandLine;
     }
   }
-  if (input.empty() || cad.empty() || (output.empty() && !dryRun))
+  return -1;
+}
+
+int CheckOptions(const Options& o)
+{
+  if (o.Input.empty() || o.CAD.empty() || (o.Output.empty() && !o.DryRun))
   {
     std::cerr << Usage;
-    return 2;
+    return BadCommandLine;
   }
-  if (!(tolerance > 0 && tolerance <= 1))
+  if (!(o.Tolerance > 0 && o.Tolerance <= 1))
   {
     std::cerr << "hcsmooth: --tolerance must be in (0, 1]\n";
-    return 2;
+    return BadCommandLine;
   }
-  if (!output.empty() && !EndsWith(output, ".vtu"))
+  if (!o.Output.empty() && !EndsWith(o.Output, ".vtu"))
   {
-    std::cerr << "hcsmooth: the output must be a .vtu file, got " << output << "\n";
-    return 2;
+    std::cerr << "hcsmooth: the output must be a .vtu file, got " << o.Output << "\n";
+    return BadCommandLine;
   }
+  if (!EndsWith(o.Input, ".msh") && !EndsWith(o.Input, ".vtu"))
+  {
+    std::cerr << "hcsmooth: the input must be .vtu or .msh, got " << o.Input << "\n";
+    return BadCommandLine;
+  }
+  return -1;
+}
 
-  // ---- read ----
-  vtkNew<ErrorCounter> readErrors;
+// ---- checks before work ----------------------------------------------------------------------
+
+bool Readable(const std::string& path, const char* what)
+{
+  const std::string problem = hcs::CheckInputFile(path);
+  if (!problem.empty())
+  {
+    std::cerr << "hcsmooth: cannot read the " << what << " '" << path << "': it " << problem
+              << "\n";
+  }
+  return problem.empty();
+}
+
+bool Writable(const std::string& path, const char* what)
+{
+  const std::string problem = hcs::CheckOutputFile(path);
+  if (!problem.empty())
+  {
+    std::cerr << "hcsmooth: cannot write the " << what << " '" << path << "': it " << problem
+              << "\n";
+  }
+  return problem.empty();
+}
+
+/// Two paths that must not name the same file.
+bool Distinct(const std::string& a, const char* whatA, const std::string& b, const char* whatB)
+{
+  if (!a.empty() && !b.empty() && hcs::SameFile(a, b))
+  {
+    std::cerr << "hcsmooth: the " << whatA << " and the " << whatB << " are the same file (" << a
+              << ")\n";
+    return false;
+  }
+  return true;
+}
+
+/// Everything that can be known before reading: -1 to go on, or the exit code.
+int CheckPaths(const Options& o)
+{
+  if (!Readable(o.Input, "input") || !Readable(o.CAD, "CAD file"))
+  {
+    return Failure;
+  }
+  if (o.DryRun)
+  {
+    return -1;
+  }
+  if (!o.Force && hcs::SameFile(o.Output, o.Input))
+  {
+    std::cerr << "hcsmooth: the output is the input (" << o.Input
+              << "); add --force to replace it\n";
+    return BadCommandLine;
+  }
+  if (!Distinct(o.Output, "output", o.CAD, "CAD file") ||
+      !Distinct(o.History, "history", o.Output, "output") ||
+      !Distinct(o.History, "history", o.Input, "input") ||
+      !Distinct(o.History, "history", o.CAD, "CAD file"))
+  {
+    return BadCommandLine;
+  }
+  if (!Writable(o.Output, "output") || (!o.History.empty() && !Writable(o.History, "history")))
+  {
+    return Failure;
+  }
+  return -1;
+}
+
+// ---- read, smooth, write ---------------------------------------------------------------------
+
+vtkSmartPointer<vtkUnstructuredGrid> ReadMesh(const Options& o)
+{
+  vtkNew<MessagePrinter> messages;
   vtkSmartPointer<vtkUnstructuredGrid> mesh;
-  if (EndsWith(input, ".msh"))
+  if (EndsWith(o.Input, ".msh"))
   {
     vtkNew<vtkGmshCADMeshReader> reader;
-    reader->AddObserver(vtkCommand::ErrorEvent, readErrors);
-    reader->SetFileName(input.c_str());
+    messages->Watch(reader);
+    reader->SetFileName(o.Input.c_str());
     // The reader validates the classification strictly (and projects missing parameters); with
     // --reproject the smoother must see bad parameters to recompute them, so it validates alone.
-    if (!reproject)
+    if (!o.Reproject)
     {
-      reader->SetCADFileName(cad.c_str());
+      reader->SetCADFileName(o.CAD.c_str());
     }
-    reader->Update();
-    mesh = reader->GetOutput();
-  }
-  else if (EndsWith(input, ".vtu"))
-  {
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    reader->AddObserver(vtkCommand::ErrorEvent, readErrors);
-    reader->SetFileName(input.c_str());
     reader->Update();
     mesh = reader->GetOutput();
   }
   else
   {
-    std::cerr << "hcsmooth: the input must be .vtu or .msh, got " << input << "\n";
-    return 2;
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    messages->Watch(reader);
+    reader->SetFileName(o.Input.c_str());
+    reader->Update();
+    mesh = reader->GetOutput();
   }
-  if (readErrors->Count > 0 || !mesh || mesh->GetNumberOfCells() == 0)
+  if (messages->Errors > 0 || !mesh || mesh->GetNumberOfCells() == 0)
   {
-    std::cerr << "hcsmooth: could not read a mesh from " << input << "\n";
-    return 1;
+    std::cerr << "hcsmooth: could not read a mesh from " << o.Input
+              << (messages->Errors == 0 ? " (it has no cells)" : "") << "\n";
+    return nullptr;
   }
+  return mesh;
+}
 
+/// The Table-1 row the quality filter (vtkMeshDistortionQuality, also run inside the smoother)
+/// stored as field data: Count, Inverted, Minimum, Maximum, Mean, StandardDeviation.
+Statistics Summarize(vtkUnstructuredGrid* grid)
+{
+  Statistics s;
+  vtkDataArray* row = grid->GetFieldData()->GetArray("AllCellsQualityStatistics");
+  if (!row || row->GetNumberOfComponents() < 6)
+  {
+    return s;
+  }
+  s.Count = static_cast<long long>(row->GetComponent(0, 0));
+  s.Inverted = static_cast<long long>(row->GetComponent(0, 1));
+  s.Minimum = row->GetComponent(0, 2);
+  s.Maximum = row->GetComponent(0, 3);
+  s.Mean = row->GetComponent(0, 4);
+  s.Deviation = row->GetComponent(0, 5);
+  return s;
+}
+
+Statistics InputStatistics(vtkUnstructuredGrid* mesh)
+{
   // The table describes the cells that are smoothed: those of the highest dimension.
   int dimension = 0;
   if (vtkUnsignedCharArray* types = mesh->GetDistinctCellTypesArray())
@@ -324,84 +442,206 @@ int main(int argc, char* argv[])
       dimension = std::max(dimension, vtkCellTypes::GetDimension(types->GetValue(i)));
     }
   }
-  vtkNew<vtkMeshDistortionQuality> inputQuality;
-  inputQuality->SetInputData(mesh);
-  inputQuality->SetCellDimension(dimension >= 2 ? dimension : 0);
-  inputQuality->Update();
-  const Statistics before = Summarize(inputQuality->GetOutput());
-  if (dryRun)
-  {
-    if (!quiet)
-      PrintTable(before, nullptr);
-    return 0;
-  }
+  vtkNew<vtkMeshDistortionQuality> quality;
+  quality->SetInputData(mesh);
+  quality->SetCellDimension(dimension >= 2 ? dimension : 0);
+  quality->Update();
+  return Summarize(quality->GetOutput());
+}
 
-  // ---- smooth ----
-  vtkNew<vtkHierarchicalCADSmoother> smoother;
-  vtkNew<ErrorCounter> smoothErrors;
-  smoother->AddObserver(vtkCommand::ErrorEvent, smoothErrors);
+void PrintTable(const Statistics& before, const Statistics* after)
+{
+  std::printf("%-16s %12s", "", "input");
+  if (after)
+  {
+    std::printf(" %12s", "smoothed");
+  }
+  std::printf("\n");
+  auto row = [&](const char* name, double a, double b, bool integer)
+  {
+    std::printf(integer ? "%-16s %12.0f" : "%-16s %12.4f", name, a);
+    if (after)
+    {
+      std::printf(integer ? " %12.0f" : " %12.4f", b);
+    }
+    std::printf("\n");
+  };
+  const Statistics& b = after ? *after : before;
+  row("elements", double(before.Count), double(b.Count), true);
+  row("inverted elem.", double(before.Inverted), double(b.Inverted), true);
+  row("minimum", before.Minimum, b.Minimum, false);
+  row("maximum", before.Maximum, b.Maximum, false);
+  row("mean", before.Mean, b.Mean, false);
+  row("deviation", before.Deviation, b.Deviation, false);
+}
+
+/// Runs the filter; false (after its messages) when it failed.
+bool Smooth(const Options& o,
+  vtkUnstructuredGrid* mesh,
+  vtkHierarchicalCADSmoother* smoother,
+  double& seconds)
+{
+  vtkNew<MessagePrinter> messages;
+  messages->Watch(smoother);
   vtkNew<ProgressPrinter> progress;
-  if (!quiet)
+  if (!o.Quiet)
   {
     smoother->AddObserver(vtkCommand::ProgressEvent, progress);
   }
   smoother->SetInputData(mesh);
-  smoother->SetCADFileName(cad.c_str());
-  smoother->SetTolerance(tolerance);
-  smoother->SetMaximumSweeps(maximumSweeps);
-  smoother->SetAutomaticDelta(delta < 0);
-  if (delta >= 0)
-    smoother->SetDelta(delta);
-  smoother->SetSmoothCurves(curves);
-  smoother->SetSmoothSurfaces(surfaces);
-  smoother->SetSmoothVolume(volume);
-  smoother->SetReprojectInvalidParameters(reproject);
-  smoother->SetNumberOfThreads(threads);
+  smoother->SetCADFileName(o.CAD.c_str());
+  smoother->SetTolerance(o.Tolerance);
+  smoother->SetMaximumSweeps(o.MaximumSweeps);
+  smoother->SetAutomaticDelta(o.Delta < 0);
+  if (o.Delta >= 0)
+  {
+    smoother->SetDelta(o.Delta);
+  }
+  smoother->SetSmoothCurves(o.Curves);
+  smoother->SetSmoothSurfaces(o.Surfaces);
+  smoother->SetSmoothVolume(o.Volume);
+  smoother->SetReprojectInvalidParameters(o.Reproject);
+  smoother->SetNumberOfThreads(o.Threads);
   const auto start = std::chrono::steady_clock::now();
   const bool ok = smoother->Update(0, nullptr) != 0;
-  const double seconds =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!ok || smoothErrors->Count > 0)
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!ok || messages->Errors > 0)
   {
-    std::cerr << "hcsmooth: smoothing failed\n";
-    return 1;
+    std::cerr << "hcsmooth: smoothing failed; nothing was written\n";
+    return false;
   }
-  vtkUnstructuredGrid* smoothed = smoother->GetOutput();
-  vtkTable* history = vtkTable::SafeDownCast(smoother->GetOutputDataObject(1));
-  const Statistics after = Summarize(smoothed);
-  if (!quiet)
+  return true;
+}
+
+/// Writes `path` through `write(temporary)` then renames it into place; false after a message.
+template<class WriteFunction>
+bool WriteAtomically(const std::string& path, std::string& temporary, WriteFunction write)
+{
+  temporary = hcs::TemporaryFileFor(path);
+  if (!write(temporary))
   {
-    PrintTable(before, &after);
-    vtkDataArray* converged = smoothed->GetFieldData()->GetArray("SmootherConverged");
+    std::remove(temporary.c_str());
+    std::cerr << "hcsmooth: could not write " << path << "\n";
+    return false;
+  }
+  return true;
+}
+
+bool WriteOutputs(const Options& o, vtkUnstructuredGrid* smoothed, vtkTable* history)
+{
+  vtkNew<MessagePrinter> messages;
+  std::string meshTemporary, historyTemporary;
+  const bool meshWritten = WriteAtomically(o.Output,
+    meshTemporary,
+    [&](const std::string& file)
+    {
+      vtkNew<vtkXMLUnstructuredGridWriter> writer;
+      messages->Watch(writer);
+      writer->SetInputData(smoothed);
+      writer->SetFileName(file.c_str());
+      writer->SetDataModeToAppended();
+      writer->SetCompressorTypeToZLib();
+      return writer->Write() == 1 && messages->Errors == 0;
+    });
+  const bool historyWritten = !meshWritten || o.History.empty() || !history ||
+                              WriteAtomically(o.History,
+                                historyTemporary,
+                                [&](const std::string& file)
+                                {
+                                  vtkNew<vtkDelimitedTextWriter> csv;
+                                  messages->Watch(csv);
+                                  csv->SetInputData(history);
+                                  csv->SetFileName(file.c_str());
+                                  return csv->Write() == 1 && messages->Errors == 0;
+                                });
+  if (!meshWritten || !historyWritten)
+  {
+    std::remove(meshTemporary.c_str());
+    return false;
+  }
+  // Both files are complete: only now do they replace anything.
+  for (const auto& [temporary, path] :
+    { std::make_pair(meshTemporary, o.Output), std::make_pair(historyTemporary, o.History) })
+  {
+    if (temporary.empty())
+    {
+      continue;
+    }
+    const std::string problem = hcs::CommitFile(temporary, path);
+    if (!problem.empty())
+    {
+      std::cerr << "hcsmooth: could not move the new " << path << " into place: " << problem
+                << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+/// The closing line.
+void Report(const Options& o, vtkUnstructuredGrid* smoothed, vtkTable* history, double seconds)
+{
+  vtkDataArray* converged = smoothed->GetFieldData()->GetArray("SmootherConverged");
+  if (!o.Quiet)
+  {
     std::printf("sweeps: %lld, %s, %.2f s\n",
       history ? static_cast<long long>(history->GetNumberOfRows()) - 1 : -1LL,
       converged && converged->GetComponent(0, 0) != 0 ? "converged" : "not converged",
       seconds);
   }
+}
+} // namespace
 
-  // ---- write ----
-  vtkNew<vtkXMLUnstructuredGridWriter> writer;
-  vtkNew<ErrorCounter> writeErrors;
-  writer->AddObserver(vtkCommand::ErrorEvent, writeErrors);
-  writer->SetInputData(smoothed);
-  writer->SetFileName(output.c_str());
-  writer->SetDataModeToAppended();
-  writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1 || writeErrors->Count > 0)
+int main(int argc, char* argv[])
+{
+  Options o;
+  if (const int code = ParseArguments(argc, argv, o); code >= 0)
   {
-    std::cerr << "hcsmooth: could not write " << output << "\n";
-    return 1;
+    return code;
   }
-  if (!historyFile.empty() && history)
+  if (const int code = CheckOptions(o); code >= 0)
   {
-    vtkNew<vtkDelimitedTextWriter> csv;
-    csv->SetInputData(history);
-    csv->SetFileName(historyFile.c_str());
-    if (csv->Write() != 1)
+    return code;
+  }
+  vtkNew<OutputWindow> window;
+  vtkOutputWindow::SetInstance(window);
+  if (const int code = CheckPaths(o); code >= 0)
+  {
+    return code;
+  }
+
+  vtkSmartPointer<vtkUnstructuredGrid> mesh = ReadMesh(o);
+  if (!mesh)
+  {
+    return Failure;
+  }
+  const Statistics before = InputStatistics(mesh);
+  if (o.DryRun)
+  {
+    if (!o.Quiet)
     {
-      std::cerr << "hcsmooth: could not write " << historyFile << "\n";
-      return 1;
+      PrintTable(before, nullptr);
     }
+    return Success;
   }
-  return 0;
+
+  vtkNew<vtkHierarchicalCADSmoother> smoother;
+  double seconds = 0.0;
+  if (!Smooth(o, mesh, smoother, seconds))
+  {
+    return Failure;
+  }
+  vtkUnstructuredGrid* smoothed = smoother->GetOutput();
+  vtkTable* history = vtkTable::SafeDownCast(smoother->GetOutputDataObject(1));
+  const Statistics after = Summarize(smoothed);
+  if (!o.Quiet)
+  {
+    PrintTable(before, &after);
+  }
+  if (!WriteOutputs(o, smoothed, history))
+  {
+    return Failure;
+  }
+  Report(o, smoothed, history, seconds);
+  return Success;
 }

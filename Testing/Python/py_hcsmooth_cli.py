@@ -1,10 +1,15 @@
 """The hcsmooth command line: a run on the Fig. 1 quads writes a .vtu and a history CSV, and the
 table it prints agrees with the arrays of the files it wrote (recomputed here with numpy); bad
-command lines exit 2, failures exit 1, with a message and no output file."""
+command lines exit 2, failures exit 1, with a message and no output file. Paths are checked
+before any work (FIFOs, directories, unwritable outputs, outputs that are the input or each
+other) and a failed run leaves no file behind."""
 import csv
+import glob
 import os
+import shutil
 import subprocess
 import sys
+import time
 
 import numpy as np
 from vtkmodules.util.numpy_support import vtk_to_numpy
@@ -116,6 +121,71 @@ check(result.returncode == 1 and "do not match" in result.stderr,
 result = run(bad_mesh, "--cad", step, "-o", output, "--reproject", "--max-sweeps", "2")
 check(result.returncode == 0 and "recomputed by projection" in result.stderr,
       "--reproject repairs it: %d %s" % (result.returncode, result.stderr[-300:]))
+
+# ---- checks before work, atomic writes -------------------------------------------------------
+def leftovers():
+    return glob.glob(os.path.join(out_dir, ".*.tmp*"))
+
+
+def same_bytes(a, b):
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        return fa.read() == fb.read()
+
+
+# --history equal to -o: refused before anything is read (it used to leave a CSV as the mesh).
+clash = os.path.join(out_dir, "cli_clash.vtu")
+if os.path.exists(clash):
+    os.remove(clash)
+result = run(mesh, "--cad", step, "-o", clash, "--history", clash)
+check(result.returncode == 2 and "same file" in result.stderr,
+      "--history = -o refused: %d %s" % (result.returncode, result.stderr[-200:]))
+check(not os.path.exists(clash), "nothing written when --history = -o")
+
+# -o equal to the input: refused without --force (the input is kept), replaced with it.
+own = os.path.join(out_dir, "cli_own.vtu")
+shutil.copy(output, own)
+keep = os.path.join(out_dir, "cli_own_copy.vtu")
+shutil.copy(own, keep)
+result = run(own, "--cad", step, "-o", own, "--max-sweeps", "2")
+check(result.returncode == 2 and "--force" in result.stderr,
+      "-o = input refused: %d %s" % (result.returncode, result.stderr[-200:]))
+check(same_bytes(own, keep), "the input is untouched")
+result = run(own, "--cad", step, "-o", os.path.join(out_dir, ".", "cli_own.vtu"), "--force",
+             "--max-sweeps", "2")
+check(result.returncode == 0 and not same_bytes(own, keep),
+      "--force replaces the input: %d %s" % (result.returncode, result.stderr[-200:]))
+
+# Unwritable outputs are reported before smoothing: no table, no progress, no file.
+for args, what in (([ "-o", os.path.join(out_dir, "no_such_dir", "x.vtu")], "missing directory"),
+                   (["-o", os.path.join(out_dir, "a_directory.vtu")], "a directory"),
+                   (["-o", missing_output, "--history",
+                     os.path.join(out_dir, "no_such_dir", "h.csv")], "history directory")):
+    os.makedirs(os.path.join(out_dir, "a_directory.vtu"), exist_ok=True)
+    result = run(mesh, "--cad", step, *args)
+    check(result.returncode == 1 and "cannot write" in result.stderr and
+          "smoothed" not in result.stdout,
+          "%s refused before smoothing: %d %s %s" % (what, result.returncode,
+                                                    result.stderr[-200:], result.stdout[-200:]))
+    check(not os.path.exists(missing_output), "no output after %s" % what)
+
+# FIFOs as the input or the CAD file: refused at once, never opened (that would block).
+fifo_mesh = os.path.join(out_dir, "cli_fifo.vtu")
+fifo_cad = os.path.join(out_dir, "cli_fifo.step")
+for fifo in (fifo_mesh, fifo_cad):
+    if os.path.exists(fifo):
+        os.remove(fifo)
+    os.mkfifo(fifo)
+for args, what in (([fifo_mesh, "--cad", step], "FIFO input"),
+                   ([output, "--cad", fifo_cad], "FIFO CAD file (.vtu input)"),
+                   ([mesh, "--cad", fifo_cad], "FIFO CAD file (.msh input)")):
+    started = time.time()
+    result = subprocess.run([binary, *args, "-o", missing_output], capture_output=True,
+                            text=True, timeout=120)
+    check(result.returncode == 1 and "not a regular file" in result.stderr,
+          "%s: %d %s" % (what, result.returncode, result.stderr[-200:]))
+    check(time.time() - started < 60, "%s answered at once" % what)
+
+check(not leftovers(), "no temporary files left: %s" % leftovers())
 
 if failures:
     sys.exit(1)
