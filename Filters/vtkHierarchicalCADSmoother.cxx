@@ -1,7 +1,10 @@
 #include "vtkHierarchicalCADSmoother.h"
 
+#include "hcsClassificationArrays.h"
+#include "hcsFileChecks.h"
 #include "hcsGridConversion.h"
 #include "hcsHierarchicalSmoother.h"
+#include "hcsInputDiagnostics.h"
 #include "hcsMeshQuality.h"
 #include "hcsNodeClassification.h"
 #include "hcsOCCTModel.h"
@@ -20,6 +23,7 @@
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStringArray.h"
 #include "vtkTable.h"
 #include "vtkUnsignedCharArray.h"
@@ -27,7 +31,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -97,37 +100,6 @@ int vtkHierarchicalCADSmoother::FillOutputPortInformation(int port, vtkInformati
 }
 
 //------------------------------------------------------------------------------------------------
-vtkDataArray* vtkHierarchicalCADSmoother::ClassificationArray(int index,
-  const char* conventionalName,
-  vtkInformationVector** inputVector)
-{
-  if (vtkDataArray* selected = this->GetInputArrayToProcess(index, inputVector))
-  {
-    return selected;
-  }
-  // The selected array is not in the input. ParaView leaves a meaningless selection ("", or the
-  // digit of its default) when the filter was created before its input had run (pvpython:
-  // HierarchicalCADSmoother(Input=reader) before reader.UpdatePipeline()): then the
-  // conventional array is what was meant. A real name that is missing gets a warning.
-  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
-  vtkDataArray* conventional = input ? input->GetPointData()->GetArray(conventionalName) : nullptr;
-  vtkInformation* info = this->GetInputArrayInformation(index);
-  const char* selected = info && info->Has(vtkDataObject::FIELD_NAME())
-                           ? info->Get(vtkDataObject::FIELD_NAME())
-                           : nullptr;
-  const std::string name = selected ? selected : "";
-  const bool meaningless =
-    name.empty() ||
-    std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (conventional && !meaningless)
-  {
-    vtkWarningMacro("The selected point array '" << name << "' is not in the input; using '"
-                                                 << conventionalName << "'.");
-  }
-  return conventional;
-}
-
-//------------------------------------------------------------------------------------------------
 /// What the steps of RequestData hand to each other.
 struct vtkHierarchicalCADSmoother::Work
 {
@@ -135,6 +107,7 @@ struct vtkHierarchicalCADSmoother::Work
   hcs::SmoothingMesh Mesh;
   bool ParametersMissing = false;
   std::string ParameterArrayName = "CADParametricCoordinates";
+  std::vector<vtkIdType> CellIds; ///< the input cell of each smoothed cell
   std::unique_ptr<hcs::OCCTModel> Model;
   hcs::SmootherResult Result;
 };
@@ -154,22 +127,40 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   this->UpdateProgress(0.0);
   if (work.Input->GetNumberOfPoints() == 0 && work.Input->GetNumberOfCells() == 0)
   {
-    // An empty piece of a distributed mesh (or an empty mesh): nothing to smooth, no error.
-    output->ShallowCopy(work.Input);
-    this->UpdateProgress(1.0);
-    return 1;
+    return this->PassEmptyInput(work, outputVector);
   }
-  if (!this->ReadClassification(inputVector, work) || !this->ExtractSmoothedCells(work))
+  if (!this->ReadClassification(work) || !this->ExtractSmoothedCells(work))
   {
     return 0;
   }
   FreezeNodes(work);
-  if (!this->LoadAndValidateCAD(work) || !this->RunSmoother(work))
+  if (!this->LoadCAD(work) || !this->CheckGeometry(work) || !this->ValidateClassification(work) ||
+      !this->RunSmoother(work))
   {
     return 0;
   }
   WriteOutput(work, output);
+  this->ReportStatus(output);
   WriteHistory(work.Result, vtkTable::GetData(outputVector, 1));
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+//------------------------------------------------------------------------------------------------
+int vtkHierarchicalCADSmoother::PassEmptyInput(const Work& work, vtkInformationVector* outputVector)
+{
+  // An empty piece of a distributed mesh is normal (the reader fills piece 0): passed through.
+  // An empty mesh in a serial run is a mistake the user must hear about.
+  vtkInformation* info = outputVector->GetInformationObject(0);
+  const int pieces = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+                       ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+                       : 1;
+  if (pieces <= 1)
+  {
+    vtkErrorMacro("The input mesh is empty (no points, no cells): nothing to smooth.");
+    return 0;
+  }
+  vtkUnstructuredGrid::GetData(outputVector, 0)->ShallowCopy(work.Input);
   this->UpdateProgress(1.0);
   return 1;
 }
@@ -190,22 +181,33 @@ vtkUnstructuredGrid* vtkHierarchicalCADSmoother::CheckRequest(vtkDataObject* inp
     vtkErrorMacro("No CAD file: set CADFileName to the STEP, IGES or BREP model of the mesh.");
     return nullptr;
   }
-  if (!std::ifstream(this->CADFileName).good())
+  // Checked before anything opens it: a FIFO would block the process in open().
+  const std::string problem = hcs::CheckInputFile(this->CADFileName);
+  if (!problem.empty())
   {
-    vtkErrorMacro("Cannot open the CAD file '" << this->CADFileName << "'.");
+    vtkErrorMacro("Cannot read the CAD file '" << this->CADFileName << "': it " << problem << ".");
     return nullptr;
   }
   return input;
 }
 
 //------------------------------------------------------------------------------------------------
-bool vtkHierarchicalCADSmoother::ReadClassification(vtkInformationVector** inputVector, Work& work)
+bool vtkHierarchicalCADSmoother::ReadClassification(Work& work)
 {
   const vtkIdType numberOfPoints = work.Input->GetNumberOfPoints();
-  vtkDataArray* dimensionArray = this->ClassificationArray(0, "CADEntityDimension", inputVector);
-  vtkDataArray* tagArray = this->ClassificationArray(1, "CADEntityTag", inputVector);
-  vtkDataArray* parameterArray =
-    this->ClassificationArray(2, "CADParametricCoordinates", inputVector);
+  const hcs::ClassificationArrays arrays = hcs::SelectClassificationArrays(this, work.Input);
+  if (!arrays.Error.empty())
+  {
+    vtkErrorMacro(<< arrays.Error);
+    return false;
+  }
+  if (!arrays.Warning.empty())
+  {
+    vtkWarningMacro(<< arrays.Warning);
+  }
+  vtkDataArray* dimensionArray = arrays.Dimension;
+  vtkDataArray* tagArray = arrays.Tag;
+  vtkDataArray* parameterArray = arrays.Parameters;
   if (!dimensionArray || !tagArray)
   {
     vtkErrorMacro("The input has no point array "
@@ -284,6 +286,16 @@ bool vtkHierarchicalCADSmoother::ExtractSmoothedCells(Work& work)
   mesh.CellTypes = std::move(cells.Types);
   mesh.CellOffsets = std::move(cells.Offsets);
   mesh.CellConnectivity = std::move(cells.Connectivity);
+  work.CellIds = std::move(cells.CellIds);
+  // Before the plane check and the CAD: a NaN would only surface later as a wrong message.
+  const long long bad = hcs::FirstNonFiniteNode(mesh);
+  if (bad >= 0)
+  {
+    vtkErrorMacro("Point " << bad
+                           << " has a coordinate that is not a finite number: the input "
+                              "is corrupt.");
+    return false;
+  }
   return dimension == 3 || this->CheckPlanar(work);
 }
 
@@ -302,12 +314,21 @@ bool vtkHierarchicalCADSmoother::CheckPlanar(const Work& work)
   view.NumberOfPoints = mesh.NumberOfNodes();
   hcs::PlanarFrame frame;
   const bool hasFrame = hcs::ComputeMeshPlanarFrame(view, frame);
-  const double distance = hasFrame ? hcs::MaximumPlaneDistance(view, frame) : 0.0;
-  if (!hasFrame || distance > 1e-6 * work.Input->GetLength())
+  if (!hasFrame)
   {
-    vtkErrorMacro("The input's 2D cells do not lie in one plane (largest distance from their "
-                  "mean plane "
-                  << distance << "): only planar 2D meshes and volume meshes can be smoothed.");
+    vtkErrorMacro("The input's 2D cells do not lie in one plane: their oriented areas cancel out "
+                  "(a closed or folded surface mesh?). Only planar 2D meshes and volume meshes "
+                  "can be smoothed.");
+    return false;
+  }
+  const double distance = hcs::MaximumPlaneDistance(view, frame);
+  const double tolerance = 1e-6 * work.Input->GetLength();
+  if (!(distance <= tolerance))
+  {
+    vtkErrorMacro("The input's 2D cells do not lie in one plane: a node is "
+                  << distance << " away from their mean plane (tolerance " << tolerance
+                  << ", 1e-6 of the mesh size). Only planar 2D meshes and volume meshes can be "
+                     "smoothed.");
     return false;
   }
   return true;
@@ -338,7 +359,7 @@ void vtkHierarchicalCADSmoother::FreezeNodes(Work& work)
 }
 
 //------------------------------------------------------------------------------------------------
-bool vtkHierarchicalCADSmoother::LoadAndValidateCAD(Work& work)
+bool vtkHierarchicalCADSmoother::LoadCAD(Work& work)
 {
   std::string error;
   work.Model = hcs::OCCTModel::Load(this->CADFileName, error);
@@ -347,10 +368,50 @@ bool vtkHierarchicalCADSmoother::LoadAndValidateCAD(Work& work)
     vtkErrorMacro("Cannot use the CAD file '" << this->CADFileName << "': " << error);
     return false;
   }
-  if (this->GetAbortExecute())
+  return !this->GetAbortExecute();
+}
+
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::CheckGeometry(const Work& work)
+{
+  // Before the classification check: projecting a node at 1e300 on the CAD is meaningless.
+  const hcs::SmoothingMesh& mesh = work.Mesh;
+  double minimum[3], maximum[3], distance = 0.0;
+  work.Model->Bounds(minimum, maximum);
+  const double size = work.Model->ModelSize();
+  const long long far = hcs::FarthestNodeOutside(mesh, minimum, maximum, 10.0 * size, distance);
+  if (far >= 0)
   {
+    const double* p = mesh.Points.data() + 3 * far;
+    vtkErrorMacro("Point " << far << " at (" << p[0] << ", " << p[1] << ", " << p[2] << ") is "
+                           << distance / size << " model sizes away from the CAD model '"
+                           << this->CADFileName
+                           << "': the mesh does not belong to this model (other units?) or is "
+                              "corrupt.");
     return false;
   }
+  const hcs::CoincidentNodes twins = hcs::FindCoincidentNodes(mesh, 1e-12 * size);
+  if (twins.Count > 0)
+  {
+    vtkWarningMacro(<< twins.Count << " points coincide with another point (e.g. points "
+                    << twins.First << " and " << twins.Second
+                    << "): duplicate nodes are not merged, so the cells that meet there are not "
+                       "connected.");
+  }
+  const hcs::DegenerateCells flat = hcs::FindDegenerateCells(mesh);
+  if (flat.Count > 0)
+  {
+    vtkWarningMacro(<< flat.Count << " cells have zero "
+                    << (mesh.Dimension == 3 ? "volume" : "area") << " (e.g. input cell "
+                    << work.CellIds[static_cast<std::size_t>(flat.First)]
+                    << "): they count as inverted until the smoother gives them a shape.");
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::ValidateClassification(Work& work)
+{
   hcs::SmoothingMesh& mesh = work.Mesh;
   const hcs::NodeClassificationReport report = hcs::ValidateNodeClassification(*work.Model,
     mesh.Points.data(),
@@ -469,6 +530,24 @@ void vtkHierarchicalCADSmoother::WriteStatus(const hcs::SmootherResult& result,
   message->SetName("SmootherMessage");
   message->InsertNextValue(result.Converged ? "converged" : result.Message);
   output->GetFieldData()->AddArray(message);
+}
+
+//------------------------------------------------------------------------------------------------
+void vtkHierarchicalCADSmoother::ReportStatus(vtkUnstructuredGrid* output)
+{
+  // ParaView shows warnings in its output window: a NaN quality must not pass for a result.
+  vtkDataArray* quality = output->GetCellData()->GetArray("Quality");
+  vtkDataArray* distortion = output->GetCellData()->GetArray("Distortion");
+  long long undefined = 0;
+  for (vtkIdType c = 0; quality && distortion && c < quality->GetNumberOfTuples(); ++c)
+  {
+    // Cells outside the smoothed dimension have NaN in both arrays by design.
+    undefined += std::isnan(quality->GetTuple1(c)) && !std::isnan(distortion->GetTuple1(c));
+  }
+  if (undefined > 0)
+  {
+    vtkWarningMacro(<< undefined << " smoothed cells have no defined quality (NaN).");
+  }
 }
 
 //------------------------------------------------------------------------------------------------

@@ -17,7 +17,8 @@
  * Output port 0: the smoothed grid, every input array kept, `CADParametricCoordinates` updated, and
  * per-cell `Quality`, `Distortion`, `Inverted`, `MinimumScaledJacobian` and the statistics field
  * data of vtkMeshDistortionQuality (the same code), plus field data `SmootherConverged`,
- * `SmootherSweeps` and `SmootherMessage`. The points are replaced by double-precision points.
+ * `SmootherSweeps` and `SmootherMessage`; a warning says so when smoothed cells have a NaN
+ * quality. The points are replaced by double-precision points.
  * Output port 1: a vtkTable with the convergence history, one row per sweep (row 0 = the input):
  * Sweep, Objective, Delta, MaximumDisplacement, MinimumQuality, MeanQuality, InvertedCount,
  * NodeVisits, MovedNodes, Seconds. The input is never modified.
@@ -29,7 +30,15 @@
  * parameters are computed by projection (warning). Cells of the highest dimension are smoothed
  * (linear triangles/quads in a plane, or tetrahedra, hexahedra, wedges, pyramids); lower
  * dimensional cells are carried along; other cell types are rejected. Ghost points
- * (DUPLICATEPOINT) and points of no smoothed cell never move.
+ * (DUPLICATEPOINT) and points of no smoothed cell never move. Points with a non-finite
+ * coordinate or more than 10 model sizes away from the CAD model's bounding box are errors;
+ * coincident points and zero-volume cells get a warning. An empty input is an error, except as
+ * an empty piece of a distributed mesh (passed through).
+ *
+ * Input arrays: an empty selection (or the digit ParaView leaves before the input ran) means the
+ * conventional name; a selected array that is not in the input is an error naming it; an array
+ * is never used for a role it does not hold (the tag array as dimensions is an error, the
+ * dimension array as parameters is ignored and the parameters are projected).
  */
 #pragma once
 
@@ -122,12 +131,6 @@ protected:
   int FillOutputPortInformation(int port, vtkInformation* info) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
-  /// Input array `index`, or the point array `conventionalName` when the selection names no
-  /// array of the input (see the .cxx for why).
-  vtkDataArray* ClassificationArray(int index,
-    const char* conventionalName,
-    vtkInformationVector** inputVector);
-
   char* CADFileName = nullptr;
   double Tolerance = 1e-2;
   int MaximumSweeps = 100;
@@ -145,21 +148,29 @@ private:
   struct Work; // what the steps hand to each other (defined in the .cxx)
   /// The input as an unstructured grid, once the CAD file name is usable; null otherwise.
   vtkUnstructuredGrid* CheckRequest(vtkDataObject* inputObject);
-  /// The classification point arrays into work.Mesh (dimension, tag, parameters).
-  bool ReadClassification(vtkInformationVector** inputVector, Work& work);
+  /// An empty input: passed through as an empty piece of a distributed mesh, an error otherwise.
+  int PassEmptyInput(const Work& work, vtkInformationVector* outputVector);
+  /// The classification point arrays into work.Mesh (dimension, tag, parameters), selected by
+  /// the rules of hcsClassificationArrays.h.
+  bool ReadClassification(Work& work);
   /// The cells of the highest dimension into work.Mesh; 2D cells must lie in one plane.
   bool ExtractSmoothedCells(Work& work);
   bool CheckPlanar(const Work& work);
   /// Ghost points and points of no smoothed cell never move.
   static void FreezeNodes(Work& work);
-  /// Loads the CAD model and checks (or, with ReprojectInvalidParameters, repairs) the
-  /// classification against it.
-  bool LoadAndValidateCAD(Work& work);
+  bool LoadCAD(Work& work);
+  /// Non-finite coordinates and points far outside the CAD model are errors; coincident points
+  /// and zero-volume cells are warned about (hcsInputDiagnostics.h).
+  bool CheckGeometry(const Work& work);
+  /// Checks (or, with ReprojectInvalidParameters, repairs) the classification against the CAD.
+  bool ValidateClassification(Work& work);
   /// Algorithm 1 on work.Mesh, with progress and abort.
   bool RunSmoother(Work& work);
   /// Port 0: the input with the smoothed points and parameters, quality arrays and status.
   static void WriteOutput(const Work& work, vtkUnstructuredGrid* output);
   static void WriteStatus(const hcs::SmootherResult& result, vtkUnstructuredGrid* output);
+  /// A warning when smoothed cells have no defined quality.
+  void ReportStatus(vtkUnstructuredGrid* output);
   /// Port 1: one row per sweep.
   static void WriteHistory(const hcs::SmootherResult& result, vtkTable* history);
 

@@ -349,6 +349,25 @@ TEST(HierarchicalCADSmootherBehaviour, UnsupportedAndNonPlanarCellsAreErrors)
     Smooth(input, run, [](vtkHierarchicalCADSmoother* s) { s->ReprojectInvalidParametersOn(); });
     EXPECT_FALSE(run.Ok);
     EXPECT_TRUE(run.Errors->Contains("do not lie in one plane")) << run.Errors->Messages.front();
+    // The distance printed is about the node's 0.01 (less the mean plane's shift), not 0.
+    const std::string& message = run.Errors->Messages.front();
+    const std::size_t at = message.find("a node is ");
+    ASSERT_NE(at, std::string::npos) << message;
+    EXPECT_NEAR(std::stod(message.substr(at + 10)), 0.01, 1e-3) << message;
+  }
+  {
+    // The closed surface of the unit cube: the quads' areas cancel out, there is no mean plane.
+    vtkNew<vtkGmshCADMeshReader> reader;
+    reader->SetFileName((Data + "/tiny_box.msh").c_str());
+    reader->SetElementDimension(2);
+    reader->Update();
+    SmootherRun run;
+    vtkNew<vtkHierarchicalCADSmoother> smoother;
+    smoother->AddObserver(vtkCommand::ErrorEvent, run.Errors);
+    smoother->SetInputData(reader->GetOutput());
+    smoother->SetCADFileName((Data + "/tiny_box.step").c_str());
+    EXPECT_FALSE(smoother->Update(0, nullptr));
+    EXPECT_TRUE(run.Errors->Contains("areas cancel out")) << run.Errors->Messages.front();
   }
 }
 
@@ -496,37 +515,117 @@ TEST(HierarchicalCADSmootherBehaviour, CarriedAlongBoundaryFacesStayOutOfTheStat
   EXPECT_EQ(out->GetFieldData()->GetArray("TriangleQualityStatistics"), nullptr);
 }
 
-TEST(HierarchicalCADSmootherBehaviour, MissingSelectedArrayFallsBackToTheConventionalName)
+TEST(HierarchicalCADSmootherBehaviour, SelectedArraysAreTakenAsNamedOrNotAtAll)
 {
   auto input = ReadFig1();
+  auto select = [&](int index, const char* name, SmootherRun& run)
   {
-    // A real name that is not in the input: the conventional array, with a warning naming both.
-    SmootherRun run;
     Smooth(input,
       run,
-      [](vtkHierarchicalCADSmoother* s)
+      [&](vtkHierarchicalCADSmoother* s)
       {
-        s->SetInputArrayToProcess(
-          0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "NoSuchDimensionArray");
+        s->SetInputArrayToProcess(index, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, name);
         s->SetMaximumSweeps(2);
       });
-    EXPECT_TRUE(run.Ok);
-    EXPECT_TRUE(run.Warnings->Contains("NoSuchDimensionArray"));
-    EXPECT_TRUE(run.Warnings->Contains("using 'CADEntityDimension'"));
+  };
+  {
+    // A name that is not in the input is an error naming it (no silent substitute).
+    SmootherRun run;
+    select(0, "NoSuchDimensionArray", run);
+    EXPECT_FALSE(run.Ok);
+    EXPECT_TRUE(run.Errors->Contains("'NoSuchDimensionArray'"));
   }
   {
-    // An empty selection (what ParaView leaves before the input ran): silently conventional.
+    // An empty selection (what ParaView leaves before the input ran): the conventional array.
     SmootherRun run;
-    Smooth(input,
-      run,
-      [](vtkHierarchicalCADSmoother* s)
-      {
-        s->SetInputArrayToProcess(1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "");
-        s->SetMaximumSweeps(2);
-      });
+    select(1, "", run);
     EXPECT_TRUE(run.Ok);
-    EXPECT_TRUE(run.Warnings->Messages.empty() || !run.Warnings->Contains("is not in the input"));
+    EXPECT_FALSE(run.Warnings->Contains("array")) << run.Warnings->Messages.front();
   }
+  {
+    // What ParaView's array domain picks when CADEntityDimension is missing: the tag array.
+    // Never used as dimensions.
+    SmootherRun run;
+    select(0, "CADEntityTag", run);
+    EXPECT_FALSE(run.Ok);
+    EXPECT_TRUE(run.Errors->Contains("holds CAD entity tag")) << run.Errors->Messages.front();
+  }
+  {
+    // ... and when CADParametricCoordinates is missing: the dimension array. Ignored: the
+    // parameters are projected, as without a parameter array (and as hcsmooth does).
+    SmootherRun run;
+    select(2, "CADEntityDimension", run);
+    EXPECT_TRUE(run.Ok) << (run.Errors->Messages.empty() ? "" : run.Errors->Messages.front());
+    EXPECT_TRUE(run.Warnings->Contains("computed by projection"));
+    vtkDataArray* parameters = run.Output->GetPointData()->GetArray("CADParametricCoordinates");
+    ASSERT_NE(parameters, nullptr);
+    EXPECT_EQ(parameters->GetNumberOfComponents(), 2);
+  }
+}
+
+TEST(HierarchicalCADSmootherBehaviour, SuspiciousGeometryIsReported)
+{
+  {
+    // An interior node at 1e300 (the "converged with mean quality -nan").
+    auto input = ReadFig1();
+    const vtkIdType node = FirstNodeOfDimension(input, 2);
+    input->GetPoints()->SetPoint(node, 1e300, 0.0, 0.0);
+    SmootherRun run;
+    Smooth(input, run);
+    EXPECT_FALSE(run.Ok);
+    EXPECT_TRUE(run.Errors->Contains("model sizes away")) << run.Errors->Messages.front();
+    EXPECT_TRUE(run.Errors->Contains("Point " + std::to_string(node)));
+  }
+  {
+    auto input = ReadFig1();
+    const vtkIdType node = FirstNodeOfDimension(input, 2);
+    input->GetPoints()->SetPoint(node, std::nan(""), 0.0, 0.0);
+    SmootherRun run;
+    Smooth(input, run);
+    EXPECT_FALSE(run.Ok);
+    EXPECT_TRUE(run.Errors->Contains("not a finite number")) << run.Errors->Messages.front();
+  }
+  {
+    // A duplicate of a node used by a new quad: coincident points are warned about.
+    auto input = ReadFig1();
+    vtkNew<vtkIdList> quad;
+    input->GetCellPoints(0, quad);
+    double x[3];
+    input->GetPoint(quad->GetId(0), x);
+    const vtkIdType twin = input->GetPoints()->InsertNextPoint(x);
+    for (int a = 0; a < input->GetPointData()->GetNumberOfArrays(); ++a)
+    {
+      vtkDataArray* array = input->GetPointData()->GetArray(a);
+      array->InsertNextTuple(array->GetTuple(quad->GetId(0)));
+    }
+    vtkIdType ids[4] = { twin, quad->GetId(1), quad->GetId(2), quad->GetId(3) };
+    input->InsertNextCell(VTK_QUAD, 4, ids);
+    SmootherRun run;
+    Smooth(input, run, [](vtkHierarchicalCADSmoother* s) { s->SetMaximumSweeps(1); });
+    EXPECT_TRUE(run.Warnings->Contains("1 points coincide"));
+    EXPECT_TRUE(run.Warnings->Contains(std::to_string(twin)));
+  }
+  {
+    // A quad collapsed onto a line has zero area.
+    auto input = ReadFig1();
+    vtkNew<vtkIdList> quad;
+    input->GetCellPoints(0, quad);
+    vtkIdType ids[4] = { quad->GetId(0), quad->GetId(1), quad->GetId(1), quad->GetId(0) };
+    const vtkIdType flat = input->InsertNextCell(VTK_QUAD, 4, ids);
+    SmootherRun run;
+    Smooth(input, run, [](vtkHierarchicalCADSmoother* s) { s->SetMaximumSweeps(1); });
+    EXPECT_TRUE(run.Warnings->Contains("1 cells have zero area"));
+    EXPECT_TRUE(run.Warnings->Contains("input cell " + std::to_string(flat)));
+  }
+}
+
+TEST(HierarchicalCADSmootherBehaviour, EmptyInputIsAnError)
+{
+  vtkNew<vtkUnstructuredGrid> empty;
+  SmootherRun run;
+  Smooth(empty, run);
+  EXPECT_FALSE(run.Ok);
+  EXPECT_TRUE(run.Errors->Contains("empty")) << run.Errors->Messages.size();
 }
 
 TEST(HierarchicalCADSmootherBehaviour, CellsWithPointIdsOutsideTheGridAreAnError)

@@ -11,7 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
+
+#include <sys/stat.h>
 
 namespace
 {
@@ -81,6 +84,22 @@ TEST(HierarchicalCADSmootherInput, RejectsUnreadableCADFile)
   EXPECT_FALSE(run.Ok);
   EXPECT_EQ(run.Errors, 1);
   EXPECT_NE(run.Message.find("/nonexistent/part.step"), std::string::npos) << run.Message;
+}
+
+TEST(HierarchicalCADSmootherInput, RejectsACADFileThatIsNotARegularFile)
+{
+  // A FIFO used to block the filter forever in the open() of its file check.
+  auto grid = OneTetrahedron();
+  const std::string fifo = std::string(HCS_TEST_OUTPUT_DIR) + "/cad_fifo.step";
+  std::remove(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const SmootherRun run = RunSmoother(grid, fifo.c_str());
+  std::remove(fifo.c_str());
+  EXPECT_FALSE(run.Ok);
+  EXPECT_EQ(run.Errors, 1);
+  EXPECT_NE(run.Message.find("not a regular file"), std::string::npos) << run.Message;
+  const SmootherRun directory = RunSmoother(grid, HCS_DATA_DIR);
+  EXPECT_NE(directory.Message.find("is a directory"), std::string::npos) << directory.Message;
 }
 
 TEST(HierarchicalCADSmootherInput, RejectsNonUnstructuredGrid)
