@@ -3,8 +3,8 @@ Documentation/robustness.md): small valid meshes of hard geometries, which the c
 randomizes (Data/Scripts/hcs_randomize.py) and smooths.
 
   graded     graded_tet       box with a tiny spherical cavity, tet sizes 1e-4 .. 1 (ratio 1e4)
-             graded_hex       transfinite hexes with a geometric progression, sizes 5e-5 .. 0.6
-  layers     layer_hex        slab on a doubly curved B-spline wall, 10 hex layers growing 1.6x
+             graded_hex       transfinite hexes with a geometric progression, sizes 8e-5 .. 1.5
+  layers     layer_hex        slab on a doubly curved B-spline wall, 8 hex layers growing 1.8x
              layer_prism      the same with prisms (triangulated wall)
   shells     shell_cyl_hex    quarter of a cylindrical shell, radius 1, thickness 0.02, 2 hex layers
              shell_sphere_tet spherical cap shell, thickness 0.03 (one tet layer)
@@ -112,8 +112,8 @@ def graded_hex_geometry():
 
 
 def graded_hex_mesh():
-    # 20 intervals growing 1.7x along x: first 3.7e-5 of the length 3, last 0.63 (ratio 2.4e4).
-    transfinite_curves((20, 6, 6), progression=(1.7, 1.0, 1.0))
+    # 14 intervals growing 2.05x along x: first 8e-5 of the length 3, last 1.5 (ratio 1.1e4).
+    transfinite_curves((14, 3, 3), progression=(2.05, 1.0, 1.0))
     transfinite_all()
     gmsh.model.mesh.generate(3)
 
@@ -124,8 +124,8 @@ def layer_geometry():
 
 
 def layer_mesh(prisms):
-    # 10 layers growing 1.6x away from the wall: first 1.3e-3 thick under 0.2 x 0.2 in plane.
-    transfinite_curves((10, 7, 10), progression=(1.0, 1.0, 1.6))
+    # 8 layers growing 1.8x away from the wall: first 1.1e-3 thick under 0.25 x 0.25 in plane.
+    transfinite_curves((8, 6, 8), progression=(1.0, 1.0, 1.8))
     transfinite_all(lambda f: not prisms or not wall_or_top(f))
     gmsh.model.mesh.generate(3)
 
