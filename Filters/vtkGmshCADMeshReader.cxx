@@ -10,6 +10,7 @@
 #include "vtkCellData.h"
 #include "vtkCellType.h"
 #include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
 #include "vtkGenericCell.h"
 #include "vtkHigherOrderHexahedron.h"
 #include "vtkHigherOrderQuadrilateral.h"
@@ -23,6 +24,7 @@
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkSmartPointer.h"
+#include "vtkStringArray.h"
 #include "vtkUnsignedCharArray.h"
 #include "vtkUnstructuredGrid.h"
 
@@ -690,6 +692,7 @@ bool HasExtension(const std::string& path, const char* extension)
 vtkGmshCADMeshReader::vtkGmshCADMeshReader()
 {
   this->SetNumberOfInputPorts(0);
+  this->SetProgressText("Gmsh CAD Mesh Reader"); // ParaView's progress bar: the menu label
 }
 
 vtkGmshCADMeshReader::~vtkGmshCADMeshReader()
@@ -786,6 +789,14 @@ int vtkGmshCADMeshReader::RequestData(vtkInformation*,
   output->GetPointData()->AddArray(points.EntityTag);
   output->GetPointData()->AddArray(points.Parameters);
   output->GetPointData()->AddArray(points.NodeTag);
+  if (this->CADFileName && *this->CADFileName)
+  {
+    // Downstream, the smoother uses it when its own CAD file name is empty.
+    vtkNew<vtkStringArray> cadFile;
+    cadFile->SetName("CADFileName");
+    cadFile->InsertNextValue(this->CADFileName);
+    output->GetFieldData()->AddArray(cadFile);
+  }
   return 1;
 }
 

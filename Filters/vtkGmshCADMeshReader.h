@@ -32,7 +32,8 @@
  * evaluating to the node position within CADRelativeTolerance * model size); a failed validation
  * fails the request with the report. Curve/surface nodes without stored parameters get them by
  * projection on the CAD model (with a warning); without a CAD model they stay (0,0) with a
- * warning.
+ * warning. The CAD file name is passed downstream as the field data string array `CADFileName`
+ * (vtkHierarchicalCADSmoother uses it when its own CADFileName is empty).
  *
  * In a distributed pipeline (pvbatch / pvserver under MPI) piece 0 holds the whole mesh and the
  * other pieces are empty: the reader does not declare CAN_HANDLE_PIECE_REQUEST, so the

@@ -7,7 +7,9 @@
 #include "hcsInputDiagnostics.h"
 #include "hcsMeshQuality.h"
 #include "hcsNodeClassification.h"
+#include "hcsNodeMotion.h"
 #include "hcsOCCTModel.h"
+#include "hcsRunSummary.h"
 #include "hcsSmoothingMesh.h"
 #include "vtkMeshDistortionQuality.h"
 
@@ -21,6 +23,7 @@
 #include "vtkIntArray.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkOutputWindow.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
@@ -31,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -69,9 +73,21 @@ const char* ArrayName(vtkDataArray* array, const char* fallback)
 } // namespace
 
 //------------------------------------------------------------------------------------------------
+/// The Last* values of the panel.
+struct vtkHierarchicalCADSmoother::LastRunInfo
+{
+  hcs::RunSummary Summary;
+  bool Failed = false;
+  std::string Text = "Not run yet.";
+};
+
+//------------------------------------------------------------------------------------------------
 vtkHierarchicalCADSmoother::vtkHierarchicalCADSmoother()
+  : LastRun(new LastRunInfo)
 {
   this->SetNumberOfOutputPorts(2);
+  // ParaView's progress bar shows this (the menu label), not the class name.
+  this->SetProgressText("Hierarchical CAD Smoother");
   this->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "CADEntityDimension");
   this->SetInputArrayToProcess(1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "CADEntityTag");
@@ -104,6 +120,8 @@ int vtkHierarchicalCADSmoother::FillOutputPortInformation(int port, vtkInformati
 struct vtkHierarchicalCADSmoother::Work
 {
   vtkUnstructuredGrid* Input = nullptr;
+  std::string CADFileName; // this->CADFileName, or the input's
+  bool CADFromUpstream = false;
   hcs::SmoothingMesh Mesh;
   bool ParametersMissing = false;
   std::string ParameterArrayName = "CADParametricCoordinates";
@@ -117,6 +135,7 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
+  this->RecordFailure();
   Work work;
   work.Input = this->CheckRequest(vtkDataObject::GetData(inputVector[0], 0));
   if (!work.Input)
@@ -129,7 +148,8 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   {
     return this->PassEmptyInput(work, outputVector);
   }
-  if (!this->ReadClassification(work) || !this->ExtractSmoothedCells(work))
+  if (!this->ChooseCADFile(work) || !this->ReadClassification(work) ||
+      !this->ExtractSmoothedCells(work))
   {
     return 0;
   }
@@ -142,6 +162,7 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   WriteOutput(work, output);
   this->ReportStatus(output);
   WriteHistory(work.Result, vtkTable::GetData(outputVector, 1));
+  this->RecordRun(work);
   this->UpdateProgress(1.0);
   return 1;
 }
@@ -176,19 +197,42 @@ vtkUnstructuredGrid* vtkHierarchicalCADSmoother::CheckRequest(vtkDataObject* inp
                   << ". Convert it first (e.g. vtkAppendFilter, or ParaView's Merge Blocks).");
     return nullptr;
   }
-  if (!this->CADFileName || !*this->CADFileName)
+  return input;
+}
+
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::ChooseCADFile(Work& work)
+{
+  auto* upstream =
+    vtkStringArray::SafeDownCast(work.Input->GetFieldData()->GetAbstractArray("CADFileName"));
+  if (this->CADFileName && *this->CADFileName)
   {
-    vtkErrorMacro("No CAD file: set CADFileName to the STEP, IGES or BREP model of the mesh.");
-    return nullptr;
+    work.CADFileName = this->CADFileName;
+  }
+  else if (upstream && upstream->GetNumberOfValues() > 0 && !upstream->GetValue(0).empty())
+  {
+    // The reader was given the CAD file: no need to type it twice.
+    work.CADFileName = upstream->GetValue(0);
+    work.CADFromUpstream = true;
+    std::ostringstream message;
+    message << this->GetProgressText() << ": CAD File Name is empty; using the input's CAD file '"
+            << work.CADFileName << "' (field data CADFileName, from the Gmsh CAD Mesh Reader).\n";
+    vtkOutputWindowDisplayText(message.str().c_str());
+  }
+  else
+  {
+    vtkErrorMacro("No CAD file: set CADFileName to the STEP, IGES or BREP model of the mesh (or "
+                  "give it to the Gmsh CAD Mesh Reader, which passes it downstream).");
+    return false;
   }
   // Checked before anything opens it: a FIFO would block the process in open().
-  const std::string problem = hcs::CheckInputFile(this->CADFileName);
+  const std::string problem = hcs::CheckInputFile(work.CADFileName.c_str());
   if (!problem.empty())
   {
-    vtkErrorMacro("Cannot read the CAD file '" << this->CADFileName << "': it " << problem << ".");
-    return nullptr;
+    vtkErrorMacro("Cannot read the CAD file '" << work.CADFileName << "': it " << problem << ".");
+    return false;
   }
-  return input;
+  return true;
 }
 
 //------------------------------------------------------------------------------------------------
@@ -207,7 +251,8 @@ bool vtkHierarchicalCADSmoother::ReadClassification(Work& work)
   }
   vtkDataArray* dimensionArray = arrays.Dimension;
   vtkDataArray* tagArray = arrays.Tag;
-  vtkDataArray* parameterArray = arrays.Parameters;
+  // "None" in the panel: compute the parameters by projection, whatever arrays the input has.
+  vtkDataArray* parameterArray = this->NoParametricCoordinatesArray ? nullptr : arrays.Parameters;
   if (!dimensionArray || !tagArray)
   {
     vtkErrorMacro("The input has no point array "
@@ -362,10 +407,10 @@ void vtkHierarchicalCADSmoother::FreezeNodes(Work& work)
 bool vtkHierarchicalCADSmoother::LoadCAD(Work& work)
 {
   std::string error;
-  work.Model = hcs::OCCTModel::Load(this->CADFileName, error);
+  work.Model = hcs::OCCTModel::Load(work.CADFileName, error);
   if (!work.Model)
   {
-    vtkErrorMacro("Cannot use the CAD file '" << this->CADFileName << "': " << error);
+    vtkErrorMacro("Cannot use the CAD file '" << work.CADFileName << "': " << error);
     return false;
   }
   return !this->GetAbortExecute();
@@ -385,7 +430,7 @@ bool vtkHierarchicalCADSmoother::CheckGeometry(const Work& work)
     const double* p = mesh.Points.data() + 3 * far;
     vtkErrorMacro("Point " << far << " at (" << p[0] << ", " << p[1] << ", " << p[2] << ") is "
                            << distance / size << " model sizes away from the CAD model '"
-                           << this->CADFileName
+                           << work.CADFileName
                            << "': the mesh does not belong to this model (other units?) or is "
                               "corrupt.");
     return false;
@@ -425,7 +470,7 @@ bool vtkHierarchicalCADSmoother::ValidateClassification(Work& work)
   if (!report.Valid)
   {
     vtkErrorMacro("The mesh does not match the CAD model '"
-                  << this->CADFileName << "': " << report.Summary()
+                  << work.CADFileName << "': " << report.Summary()
                   << (this->ReprojectInvalidParameters
                          ? ""
                          : " Turn ReprojectInvalidParameters on to recompute bad parameters by "
@@ -434,8 +479,11 @@ bool vtkHierarchicalCADSmoother::ValidateClassification(Work& work)
   }
   if (work.ParametersMissing)
   {
-    vtkWarningMacro("The input has no CAD parametric coordinates (input array 2): they were "
-                    "computed by projecting the curve and surface nodes on the CAD model.");
+    vtkWarningMacro(<< (this->NoParametricCoordinatesArray
+                           ? "No CAD parametric coordinates were selected (None)"
+                           : "The input has no CAD parametric coordinates (input array 2)")
+                    << ": they were computed by projecting the curve and surface nodes on the "
+                       "CAD model.");
   }
   else if (report.Reprojected > 0)
   {
@@ -511,7 +559,12 @@ void vtkHierarchicalCADSmoother::WriteOutput(const Work& work, vtkUnstructuredGr
   quality->SetCellDimension(mesh.Dimension); // carried-along boundary faces are not smoothed
   quality->Update();
   output->ShallowCopy(quality->GetOutput());
+  hcs::AddNodeMotionArrays(work.Input->GetPoints(), mesh, output->GetPointData());
   WriteStatus(work.Result, output);
+  vtkNew<vtkStringArray> cadFile; // for a smoother further downstream
+  cadFile->SetName("CADFileName");
+  cadFile->InsertNextValue(work.CADFileName);
+  output->GetFieldData()->AddArray(cadFile);
 }
 
 //------------------------------------------------------------------------------------------------
@@ -590,6 +643,100 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
         ->SetValue(static_cast<vtkIdType>(r), values[k]);
     }
   }
+}
+
+//------------------------------------------------------------------------------------------------
+void vtkHierarchicalCADSmoother::RecordFailure()
+{
+  *this->LastRun = LastRunInfo();
+  this->LastRun->Failed = true;
+  this->LastRun->Text = hcs::DescribeRun(this->LastRun->Summary, /*failed=*/true);
+}
+
+void vtkHierarchicalCADSmoother::RecordRun(const Work& work)
+{
+  LastRunInfo& last = *this->LastRun;
+  last.Summary = hcs::SummarizeRun(work.Result);
+  last.Summary.CADFileName = work.CADFileName;
+  last.Summary.CADFromUpstream = work.CADFromUpstream;
+  last.Failed = false;
+  last.Text = hcs::DescribeRun(last.Summary, /*failed=*/false);
+}
+
+int vtkHierarchicalCADSmoother::GetLastSweeps()
+{
+  return this->LastRun->Summary.Sweeps;
+}
+
+int vtkHierarchicalCADSmoother::GetLastConverged()
+{
+  return this->LastRun->Summary.Converged ? 1 : 0;
+}
+
+int vtkHierarchicalCADSmoother::GetLastUntangled()
+{
+  return this->LastRun->Summary.Untangled() ? 1 : 0;
+}
+
+vtkIdType vtkHierarchicalCADSmoother::GetLastInvertedBefore()
+{
+  return static_cast<vtkIdType>(this->LastRun->Summary.InvertedBefore);
+}
+
+vtkIdType vtkHierarchicalCADSmoother::GetLastInvertedAfter()
+{
+  return static_cast<vtkIdType>(this->LastRun->Summary.InvertedAfter);
+}
+
+double vtkHierarchicalCADSmoother::GetLastSeconds()
+{
+  return this->LastRun->Summary.Seconds;
+}
+
+const char* vtkHierarchicalCADSmoother::GetLastCADFileName()
+{
+  return this->LastRun->Summary.CADFileName.c_str();
+}
+
+const char* vtkHierarchicalCADSmoother::GetLastRunSummary()
+{
+  return this->LastRun->Text.c_str();
+}
+
+//------------------------------------------------------------------------------------------------
+void vtkHierarchicalCADSmoother::SelectCADEntityDimensionArray(const char*,
+  int port,
+  int connection,
+  int association,
+  const char* name)
+{
+  this->SetInputArrayToProcess(0, port, connection, association, name);
+}
+
+void vtkHierarchicalCADSmoother::SelectCADEntityTagArray(const char*,
+  int port,
+  int connection,
+  int association,
+  const char* name)
+{
+  this->SetInputArrayToProcess(1, port, connection, association, name);
+}
+
+void vtkHierarchicalCADSmoother::SelectCADParametricCoordinatesArray(const char*,
+  int port,
+  int connection,
+  int association,
+  const char* name)
+{
+  // Only the explicit choice: an empty name is what ParaView leaves before the input ran, and
+  // means the conventional array (hcsClassificationArrays.h).
+  const bool none = name && std::strcmp(name, "None") == 0;
+  if (none != this->NoParametricCoordinatesArray)
+  {
+    this->NoParametricCoordinatesArray = none;
+    this->Modified();
+  }
+  this->SetInputArrayToProcess(2, port, connection, association, none ? "" : name);
 }
 
 //------------------------------------------------------------------------------------------------

@@ -15,10 +15,13 @@
  * SmoothSurfaces off gives the classic fixed-boundary smoother.
  *
  * Output port 0: the smoothed grid, every input array kept, `CADParametricCoordinates` updated, and
- * per-cell `Quality`, `Distortion`, `Inverted`, `MinimumScaledJacobian` and the statistics field
- * data of vtkMeshDistortionQuality (the same code), plus field data `SmootherConverged`,
- * `SmootherSweeps` and `SmootherMessage`; a warning says so when smoothed cells have a NaN
- * quality. The points are replaced by double-precision points.
+ * per-cell `Quality` (the active scalars), `Distortion`, `Inverted`, `MinimumScaledJacobian` and
+ * the statistics field data of vtkMeshDistortionQuality (the same code); point arrays
+ * `Displacement` (smoothed minus input position, the active vectors) and `SmoothingStage` (the
+ * stage that moved the node: 1 curves, 2 surfaces, 3 volume, 0 not moved); field data
+ * `SmootherConverged`, `SmootherSweeps`, `SmootherMessage` and `CADFileName` (the model used).
+ * A warning says so when smoothed cells have a NaN quality. The points are replaced by
+ * double-precision points.
  * Output port 1: a vtkTable with the convergence history, one row per sweep (row 0 = the input):
  * Sweep, Objective, Delta, MaximumDisplacement, MinimumQuality, MeanQuality, InvertedCount,
  * NodeVisits, MovedNodes, Seconds. The input is never modified.
@@ -45,6 +48,8 @@
 #include "hcsFiltersModule.h" // for export macro
 #include "vtkUnstructuredGridAlgorithm.h"
 
+#include <memory> // for std::unique_ptr
+
 class vtkDataArray;
 class vtkTable;
 namespace hcs
@@ -60,7 +65,9 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// The CAD model (STEP .step/.stp, IGES .iges/.igs or BREP .brep/.brp). Required.
+  /// The CAD model (STEP .step/.stp, IGES .iges/.igs or BREP .brep/.brp). When empty, the
+  /// model named by the input's field data `CADFileName` (a string array, written by
+  /// vtkGmshCADMeshReader when it was given a CAD file) is used, with a message saying so.
   vtkSetStringMacro(CADFileName);
   vtkGetStringMacro(CADFileName);
   ///@}
@@ -123,6 +130,45 @@ public:
   vtkBooleanMacro(ReprojectInvalidParameters, bool);
   ///@}
 
+  ///@{
+  /// The classification arrays as ParaView's array selectors set them: (default name, port,
+  /// connection, association, name). The first element is not used; it only gives ParaView
+  /// the name to show before the input has run. Otherwise these are
+  /// SetInputArrayToProcess(0, 1 or 2, port, connection, association, name).
+  void SelectCADEntityDimensionArray(const char* defaultName,
+    int port,
+    int connection,
+    int association,
+    const char* name);
+  void SelectCADEntityTagArray(const char* defaultName,
+    int port,
+    int connection,
+    int association,
+    const char* name);
+  /// `name` "None" (the selector's empty choice) or "": no parameter array, the parameters are
+  /// computed by projecting the nodes on the CAD model.
+  void SelectCADParametricCoordinatesArray(const char* defaultName,
+    int port,
+    int connection,
+    int association,
+    const char* name);
+  ///@}
+
+  ///@{
+  /// The last request (ParaView shows these on the panel): sweeps run, converged (1/0),
+  /// untangled (1/0: no inverted smoothed cell left), inverted cells before and after, wall
+  /// time of the sweeps in seconds, the CAD file used, and all of it as a few lines of text
+  /// (which also says when the request failed). Zeros and "Not run yet." before any request.
+  int GetLastSweeps();
+  int GetLastConverged();
+  int GetLastUntangled();
+  vtkIdType GetLastInvertedBefore();
+  vtkIdType GetLastInvertedAfter();
+  double GetLastSeconds();
+  const char* GetLastCADFileName();
+  const char* GetLastRunSummary();
+  ///@}
+
 protected:
   vtkHierarchicalCADSmoother();
   ~vtkHierarchicalCADSmoother() override;
@@ -141,15 +187,18 @@ protected:
   bool SmoothVolume = true;
   bool ReprojectInvalidParameters = false;
   int NumberOfThreads = 0;
+  bool NoParametricCoordinatesArray = false; // "None" selected: project the parameters
 
 private:
   // The steps of RequestData, in order. Each reports its own error and returns false (or null)
   // when the request must fail.
   struct Work; // what the steps hand to each other (defined in the .cxx)
-  /// The input as an unstructured grid, once the CAD file name is usable; null otherwise.
+  /// The input as an unstructured grid; null otherwise.
   vtkUnstructuredGrid* CheckRequest(vtkDataObject* inputObject);
   /// An empty input: passed through as an empty piece of a distributed mesh, an error otherwise.
   int PassEmptyInput(const Work& work, vtkInformationVector* outputVector);
+  /// work.CADFileName: CADFileName, or the input's (field data); it must be a readable file.
+  bool ChooseCADFile(Work& work);
   /// The classification point arrays into work.Mesh (dimension, tag, parameters), selected by
   /// the rules of hcsClassificationArrays.h.
   bool ReadClassification(Work& work);
@@ -173,6 +222,12 @@ private:
   void ReportStatus(vtkUnstructuredGrid* output);
   /// Port 1: one row per sweep.
   static void WriteHistory(const hcs::SmootherResult& result, vtkTable* history);
+  /// The Last* values: a failed request until RecordRun says otherwise.
+  void RecordFailure();
+  void RecordRun(const Work& work);
+
+  struct LastRunInfo; // hcs::RunSummary and its text (defined in the .cxx)
+  std::unique_ptr<LastRunInfo> LastRun;
 
   vtkHierarchicalCADSmoother(const vtkHierarchicalCADSmoother&) = delete;
   void operator=(const vtkHierarchicalCADSmoother&) = delete;

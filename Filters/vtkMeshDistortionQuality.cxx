@@ -119,6 +119,7 @@ double SurfaceBoundingBoxDiagonal(const hcs::MeshView& mesh)
 vtkMeshDistortionQuality::vtkMeshDistortionQuality()
 {
   this->SetNumberOfOutputPorts(2);
+  this->SetProgressText("Mesh Distortion Quality"); // ParaView's progress bar: the menu label
 }
 
 vtkMeshDistortionQuality::~vtkMeshDistortionQuality() = default;
@@ -219,7 +220,8 @@ int vtkMeshDistortionQuality::RequestData(vtkInformation*,
     invertedArray->SetValue(c, quality.Inverted[i]);
   }
   vtkCellData* cellData = output->GetCellData();
-  cellData->AddArray(qualityArray);
+  // The active scalars: ParaView colours the output by Quality, as after its own Mesh Quality.
+  cellData->SetScalars(qualityArray);
   cellData->AddArray(distortionArray);
   cellData->AddArray(invertedArray);
   cellData->AddArray(scaledJacobianArray);

@@ -3,7 +3,8 @@
  * @brief   Per-cell shape quality of a mesh from the regularized distortion of the paper.
  *
  * Adds to the cells of any vtkUnstructuredGrid (input kept, shallow-copied):
- *  - `Quality` (double): q = 1 / eta_e in [0, 1], 1 for the ideal element, 0 when inverted,
+ *  - `Quality` (double): q = 1 / eta_e in [0, 1], 1 for the ideal element, 0 when inverted; the
+ *    active scalars (ParaView colours the output by it, as after its own Mesh Quality),
  *  - `Distortion` (double): eta_e, the L2 norm of the point-wise distortion over the ideal
  *    element (Eq. 4); +inf when inverted and Delta = 0, the regularized value when Delta > 0,
  *  - `Inverted` (unsigned char): 1 when the Jacobian determinant is not positive at a corner or

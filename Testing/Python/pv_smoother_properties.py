@@ -61,8 +61,9 @@ settings = {
     "ReprojectInvalidParameters": 0,
     "NumberOfThreads": 2,
 }
-check(sorted(settings) == sorted(set(smoother.ListProperties()) - {"Input"}),
-      "the test sets every property: %s" % sorted(smoother.ListProperties()))
+settable = [name for name in smoother.ListProperties()
+            if name != "Input" and not smoother.GetProperty(name).SMProperty.GetInformationOnly()]
+check(sorted(settings) == sorted(settable), "the test sets every property: %s" % sorted(settable))
 for name, value in settings.items():
     setattr(smoother, name, value)
 smoother.UpdateVTKObjects()
@@ -113,6 +114,45 @@ sweeps = output.FieldData["SmootherSweeps"]
 check(sweeps is not None and int(sweeps[0]) == rows - 1, "SmootherSweeps = history rows - 1")
 check(sweeps is not None and int(sweeps[0]) <= 300, "MaximumSweeps bounds the sweeps")
 
+# Where the nodes moved: Displacement is output minus input (the active vectors); the stage
+# that moved a node follows its CAD dimension (a planar 2D mesh: face nodes are the volume).
+displacement = numpy.array(output.PointData["Displacement"])
+check(numpy.array_equal(displacement, numpy.array(output.Points) - read_points),
+      "Displacement = smoothed - input points")
+check(output.GetPointData().GetVectors() is not None
+      and output.GetPointData().GetVectors().GetName() == "Displacement",
+      "Displacement is the active vectors")
+check(output.GetCellData().GetScalars() is not None
+      and output.GetCellData().GetScalars().GetName() == "Quality", "Quality is the active scalars")
+stage = numpy.array(output.PointData["SmoothingStage"])
+moved_nodes = numpy.any(displacement != 0.0, axis=1)
+expected_stage = numpy.where(dimension == 1, 1, numpy.where(dimension == 2, 3, 0)) * moved_nodes
+check(numpy.array_equal(stage, expected_stage), "SmoothingStage: 1 on curves, 3 in the face, "
+      "0 where nothing moved (%d curve, %d face nodes moved)"
+      % (numpy.sum(stage == 1), numpy.sum(stage == 3)))
+
+# The last run, read back through the information properties (the panel's summary), against
+# the history and field data written by other code paths.
+smoother.UpdatePropertyInformation()
+last = {name: smoother.GetPropertyValue(name) for name in (
+    "LastSweeps", "LastConverged", "LastUntangled", "LastInvertedBefore", "LastInvertedAfter",
+    "LastSeconds", "LastCADFileName", "LastRunSummary")}
+print("last run:", last)
+inverted_column = history.GetColumnByName("InvertedCount")
+check(last["LastSweeps"] == rows - 1, "LastSweeps = history rows - 1")
+check(last["LastConverged"] == int(output.FieldData["SmootherConverged"][0]),
+      "LastConverged = field data SmootherConverged")
+check(last["LastInvertedBefore"] == inverted_column.GetValue(0) == 8,
+      "LastInvertedBefore = the 8 inverted quads of Fig. 1")
+check(last["LastInvertedAfter"] == inverted_column.GetValue(rows - 1) == 0,
+      "LastInvertedAfter = 0")
+check(last["LastUntangled"] == 1, "LastUntangled")
+check(abs(last["LastSeconds"] - history.GetColumnByName("Seconds").GetValue(rows - 1)) < 1e-12,
+      "LastSeconds = the history's last Seconds")
+check(last["LastCADFileName"] == cad_file, "LastCADFileName is the CAD File Name")
+check("Untangled: 8 inverted cells before, 0 after" in last["LastRunSummary"]
+      and "fig1_face.step" in last["LastRunSummary"], "the summary says untangled and the CAD")
+
 # Fixed boundary through the proxy switches: curve nodes stay where they were read.
 smoother.SmoothCurves = 0
 smoother.SmoothSurfaces = 0
@@ -131,6 +171,8 @@ unchanged = dsa.WrapDataObject(servermanager.Fetch(smoother))
 check(numpy.array_equal(numpy.array(unchanged.Points), read_points),
       "MaximumSweeps = 0 leaves the points unchanged")
 check(unchanged.CellData["Quality"] is not None, "MaximumSweeps = 0 still measures the quality")
+check(not numpy.any(numpy.array(unchanged.PointData["SmoothingStage"])),
+      "MaximumSweeps = 0: no node has a stage")
 smoother.MaximumSweeps = 300
 
 # A bad CAD file is an error event and no output, and the session survives it.
@@ -138,6 +180,9 @@ errors.clear()
 smoother.CADFileName = os.path.join(data_dir, "no_such_model.step")
 smoother.UpdatePipeline()
 check(len(errors) > 0, "a bad CAD file name reports an error")
+smoother.UpdatePropertyInformation()
+check(smoother.GetPropertyValue("LastRunSummary").startswith("The last run failed"),
+      "the summary says the run failed")
 check(algorithm.GetOutputDataObject(0).GetNumberOfPoints() == 0,
       "a bad CAD file name gives no output")
 smoother.CADFileName = cad_file
