@@ -51,7 +51,15 @@ include(cmake/FindGmshLibrary.cmake)
 find_package(MPI COMPONENTS C)
 find_package(ParaView 5.10 REQUIRED COMPONENTS
   VTKExtensionsCore RemotingCore RemotingServerManager
-  OPTIONAL_COMPONENTS Python)
+  # The plugin's GUI part (Plugin/pq*.h).
+  OPTIONAL_COMPONENTS Python pqCore pqComponents)
+if(TARGET ParaView::pqComponents)
+  # ParaView's config does not ask VTK for the modules its Qt libraries link to; naming them
+  # makes VTK find their third-party packages (Qt5 OpenGL, GLEW, X11, HDF5, LibXml2, NetCDF,
+  # Boost), whose imported targets the link needs.
+  find_package(VTK REQUIRED COMPONENTS
+    GUISupportQt RenderingOpenGL2 RenderingUI hdf5 libxml2 netcdf xdmf3)
+endif()
 find_package(Python3 COMPONENTS Interpreter Development)
 
 # ---- libraries -------------------------------------------------------------------------------

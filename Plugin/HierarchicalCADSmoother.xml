@@ -41,7 +41,9 @@
           <FileChooser extensions="step stp iges igs brep brp" file_description="CAD models"/>
         </Hints>
         <Documentation>The CAD model of the mesh: STEP (.step, .stp), IGES (.iges, .igs) or BREP
-          (.brep, .brp). Entity tags index TopExp::MapShapes of this model.</Documentation>
+          (.brep, .brp). Leave it empty to use the CAD file given to the Gmsh CAD Mesh Reader
+          upstream (the Output Messages say so). Entity tags index TopExp::MapShapes of this
+          model.</Documentation>
       </StringVectorProperty>
 
       <IntVectorProperty name="SmoothCurves" label="Smooth Curves" command="SetSmoothCurves"
@@ -75,6 +77,48 @@
           clamped to 1). 1e-2 is enough for untangling; 1e-4 polishes the quality.</Documentation>
       </DoubleVectorProperty>
 
+      <!-- The last run, read back from the filter: shown greyed on the panel (the summary) or
+           read from Python (all of them, e.g. smoother.GetPropertyValue("LastSweeps")). -->
+      <StringVectorProperty name="LastRunSummary" label="Last Run Summary"
+                            command="GetLastRunSummary" number_of_elements="1"
+                            information_only="1" panel_visibility="default"
+                            panel_widget="hcs_run_summary">
+        <Documentation>The outcome of the last Apply: sweeps, converged or not, time, inverted
+          cells before and after (untangled or not), the CAD file used.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="LastSweeps" label="Last Sweeps" command="GetLastSweeps"
+                         number_of_elements="1" default_values="0" information_only="1" panel_visibility="never">
+        <Documentation>Sweeps of the last run.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="LastConverged" label="Last Converged" command="GetLastConverged"
+                         number_of_elements="1" default_values="0" information_only="1" panel_visibility="never">
+        <Documentation>1 when the last run converged (displacement below Tolerance).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="LastUntangled" label="Last Untangled" command="GetLastUntangled"
+                         number_of_elements="1" default_values="0" information_only="1" panel_visibility="never">
+        <Documentation>1 when no smoothed cell is inverted after the last run.</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="LastInvertedBefore" label="Last Inverted Before"
+                            command="GetLastInvertedBefore" number_of_elements="1"
+                            default_values="0" information_only="1" panel_visibility="never">
+        <Documentation>Inverted smoothed cells in the input of the last run.</Documentation>
+      </IdTypeVectorProperty>
+      <IdTypeVectorProperty name="LastInvertedAfter" label="Last Inverted After"
+                            command="GetLastInvertedAfter" number_of_elements="1"
+                            default_values="0" information_only="1" panel_visibility="never">
+        <Documentation>Inverted smoothed cells in the output of the last run.</Documentation>
+      </IdTypeVectorProperty>
+      <DoubleVectorProperty name="LastSeconds" label="Last Seconds" command="GetLastSeconds"
+                            number_of_elements="1" default_values="0" information_only="1"
+                            panel_visibility="never">
+        <Documentation>Wall time of the sweeps of the last run, in seconds.</Documentation>
+      </DoubleVectorProperty>
+      <StringVectorProperty name="LastCADFileName" label="Last CAD File Name"
+                            command="GetLastCADFileName" number_of_elements="1"
+                            information_only="1" panel_visibility="never">
+        <Documentation>The CAD file the last run used (CAD File Name, or the input's).</Documentation>
+      </StringVectorProperty>
+
       <IntVectorProperty name="MaximumSweeps" label="Maximum Sweeps" command="SetMaximumSweeps"
                          number_of_elements="1" default_values="100" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
@@ -83,7 +127,7 @@
       </IntVectorProperty>
 
       <IntVectorProperty name="AutomaticDelta" label="Automatic Delta" command="SetAutomaticDelta"
-                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+                         number_of_elements="1" default_values="100" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
         <Documentation>Choose the regularization parameter delta of h(sigma) from the mesh at
           every sweep: negligible on a valid mesh, larger when elements are inverted.</Documentation>
@@ -102,10 +146,13 @@
           measure; too small a delta gives no gradient through inverted elements.</Documentation>
       </DoubleVectorProperty>
 
+      <!-- The array selectors: element 0 is the default array name, not the input-array index
+           of SetInputArrayToProcess, because ParaView shows element 0 when the selector gets
+           its default before the input has run (a filter created from Python or a state). -->
       <StringVectorProperty name="CADEntityDimension" label="CAD Entity Dimension"
-                            command="SetInputArrayToProcess" number_of_elements="5"
-                            element_types="0 0 0 0 2" default_values_delimiter=";"
-                            default_values="0;0;0;0;CADEntityDimension" animateable="0"
+                            command="SelectCADEntityDimensionArray" number_of_elements="5"
+                            element_types="2 0 0 0 2" default_values_delimiter=";"
+                            default_values="CADEntityDimension;0;0;0;CADEntityDimension" animateable="0"
                             panel_visibility="advanced">
         <ArrayListDomain name="array_list" input_domain_name="one_component_point_array">
           <RequiredProperties>
@@ -117,9 +164,9 @@
       </StringVectorProperty>
 
       <StringVectorProperty name="CADEntityTag" label="CAD Entity Tag"
-                            command="SetInputArrayToProcess" number_of_elements="5"
-                            element_types="0 0 0 0 2" default_values_delimiter=";"
-                            default_values="1;0;0;0;CADEntityTag" animateable="0"
+                            command="SelectCADEntityTagArray" number_of_elements="5"
+                            element_types="2 0 0 0 2" default_values_delimiter=";"
+                            default_values="CADEntityTag;0;0;0;CADEntityTag" animateable="0"
                             panel_visibility="advanced">
         <ArrayListDomain name="array_list" input_domain_name="one_component_point_array">
           <RequiredProperties>
@@ -131,18 +178,18 @@
       </StringVectorProperty>
 
       <StringVectorProperty name="CADParametricCoordinates" label="CAD Parametric Coordinates"
-                            command="SetInputArrayToProcess" number_of_elements="5"
-                            element_types="0 0 0 0 2" default_values_delimiter=";"
-                            default_values="2;0;0;0;CADParametricCoordinates" animateable="0"
-                            panel_visibility="advanced">
+                            command="SelectCADParametricCoordinatesArray" number_of_elements="5"
+                            element_types="2 0 0 0 2" default_values_delimiter=";"
+                            default_values="CADParametricCoordinates;0;0;0;CADParametricCoordinates" animateable="0"
+                            panel_visibility="advanced" panel_widget="hcs_optional_array_selector">
         <ArrayListDomain name="array_list" input_domain_name="two_component_point_array">
           <RequiredProperties>
             <Property name="Input" function="Input"/>
           </RequiredProperties>
         </ArrayListDomain>
-        <Documentation>Point array with 2 components: (t, 0) on a curve, (u, v) on a surface. When
-          the input has no such array the parameters are computed by projection (with a
-          warning).</Documentation>
+        <Documentation>Point array with 2 components: (t, 0) on a curve, (u, v) on a surface.
+          None, or an input without such an array: the parameters are computed by projecting
+          the nodes on the CAD model (with a warning).</Documentation>
       </StringVectorProperty>
 
       <IntVectorProperty name="ReprojectInvalidParameters" label="Reproject Invalid Parameters"
@@ -176,6 +223,9 @@
         <Property name="AutomaticDelta"/>
         <Property name="Delta"/>
       </PropertyGroup>
+      <PropertyGroup label="Last Run">
+        <Property name="LastRunSummary"/>
+      </PropertyGroup>
       <PropertyGroup label="CAD Classification" panel_visibility="advanced">
         <Property name="CADEntityDimension"/>
         <Property name="CADEntityTag"/>
@@ -188,8 +238,18 @@
 
       <OutputPort name="Smoothed Mesh" index="0"/>
       <OutputPort name="Convergence History" index="1"/>
+      <!-- Nothing: the smoother reads no file of its own. ParaView's Information tab shows the
+           file of the DefaultFileNameProperty under File Properties, by default the first
+           property with a file list (CADFileName), which reads as if the CAD file were the
+           data's. Internal: not a property users set or see. -->
+      <StringVectorProperty name="DataFileName" number_of_elements="1" information_only="1"
+                            is_internal="1"/>
+
       <Hints>
+        <DefaultFileNameProperty name="DataFileName"/>
         <ShowInMenu category="Mesh Quality"/>
+        <!-- The cells are what the filter changes: show their edges. -->
+        <RepresentationType view="RenderView" type="Surface With Edges" port="0"/>
         <!-- The history is a curve per sweep: a line chart, not a spreadsheet. -->
         <View type="XYChartView" port="1"/>
       </Hints>

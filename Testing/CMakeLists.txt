@@ -5,6 +5,7 @@
 #   Python/pv_*.py       run by pvpython with the plugin path in HCS_PLUGIN
 #   Python/py_*.py       run by /usr/bin/python3 with the build's PYTHONPATH
 #   Benchmarks/Bench*.cxx  Google Benchmark programs: built, never timed by CTest
+#   GUI/*.xml            ParaView GUI test scripts (GUI/CMakeLists.txt)
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -98,3 +99,4 @@ if(HCS_PVBATCH AND MPIEXEC_EXECUTABLE)
 endif()
 
 add_subdirectory(External)
+add_subdirectory(GUI)

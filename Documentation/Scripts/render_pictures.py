@@ -1,5 +1,8 @@
 """Renders the pictures of Documentation/pictures: the randomized half gear and the Fig. 1 quad
-mesh before and after hierarchical smoothing, cells coloured by Quality (inverted cells red).
+mesh before and after hierarchical smoothing, cells coloured by Quality with the colour map the
+GUI uses (Plugin/pqHierarchicalCADSmootherBehavior.h): inverted Spectral on [0, 1], dark red at 0
+(inverted), pale yellow at 0.5, blue at 1 (ideal); and the Fig. 1 displacement arrows coloured by
+the stage that moved each node. (The gui_*.png pictures are the GUI test's baselines.)
 
     xvfb-run -a pvpython Documentation/Scripts/render_pictures.py [build dir]
 
@@ -24,10 +27,11 @@ def show_quality(source, view):
     display.SetRepresentationType("Surface With Edges")
     simple.ColorBy(display, ("CELLS", "Quality"))
     lut = simple.GetColorTransferFunction("Quality")
-    # Red at 0 (inverted), through yellow, to blue at 1 (ideal).
-    lut.RGBPoints = [0.0, 0.8, 0.0, 0.0, 0.5, 1.0, 0.9, 0.2, 1.0, 0.1, 0.3, 0.8]
+    lut.ApplyPreset("Spectral_lowBlue", False)
+    lut.InvertTransferFunction()
     lut.RescaleTransferFunction(0.0, 1.0)
     lut.AutomaticRescaleRangeMode = "Never"
+    lut.NanColor = [0.6, 0.6, 0.6]
     display.SetScalarBarVisibility(view, True)
     bar = simple.GetScalarBar(lut, view)
     bar.Title = "Quality"
@@ -69,6 +73,53 @@ def flat_camera(view):
     view.ResetCamera()
 
 
+def render_displacement(smoothed, camera):
+    """Arrows from each node's input position to its smoothed one (true length), coloured by
+    SmoothingStage, over the smoothed mesh (dark) and the input mesh (light): Warp By Vector with
+    scale -1 takes the nodes of the output back to where they started."""
+    view = simple.CreateView("RenderView")
+    view.ViewSize = [900, 600]
+    view.OrientationAxesVisibility = 0
+    view.Background = [1, 1, 1]
+    try:
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    mesh = simple.Show(smoothed, view)
+    mesh.SetRepresentationType("Wireframe")
+    mesh.AmbientColor = mesh.DiffuseColor = [0.3, 0.3, 0.3]
+    mesh.LineWidth = 1.5
+    simple.ColorBy(mesh, None)
+    started = simple.WarpByVector(Input=smoothed, Vectors=["POINTS", "Displacement"],
+                                  ScaleFactor=-1.0)
+    before = simple.Show(started, view)  # the input mesh, faint
+    before.SetRepresentationType("Wireframe")
+    before.AmbientColor = before.DiffuseColor = [0.8, 0.8, 0.8]
+    simple.ColorBy(before, None)
+    moved = simple.Threshold(Input=started, Scalars=["POINTS", "SmoothingStage"],
+                             LowerThreshold=1, UpperThreshold=3)
+    arrows = simple.Glyph(Input=moved, GlyphType="Arrow",
+                          OrientationArray=["POINTS", "Displacement"],
+                          ScaleArray=["POINTS", "Displacement"], ScaleFactor=1.0,
+                          GlyphMode="All Points")
+    shown = simple.Show(arrows, view)
+    simple.ColorBy(shown, ("POINTS", "SmoothingStage"))
+    stages = simple.GetColorTransferFunction("SmoothingStage")
+    stages.InterpretValuesAsCategories = 1
+    stages.Annotations = ["1", "curves", "2", "surfaces", "3", "volume (face)"]
+    stages.IndexedColors = [0.85, 0.1, 0.1, 0.1, 0.6, 0.1, 0.1, 0.3, 0.85]
+    shown.SetScalarBarVisibility(view, True)
+    bar = simple.GetScalarBar(stages, view)
+    bar.Title = "moved by stage"
+    bar.ComponentTitle = ""
+    bar.TitleColor = [0, 0, 0]
+    bar.LabelColor = [0, 0, 0]
+    camera(view)
+    simple.SaveScreenshot(os.path.join(out, "fig1_displacement.png"), view,
+                          ImageResolution=[900, 600])
+    simple.Delete(view)
+
+
 for mesh, step, tag, camera in (
         ("gear_half_randomized.msh", "gear_half.step", "gear", gear_camera),
         ("fig1_face.msh", "fig1_face.step", "fig1_quads", flat_camera)):
@@ -78,4 +129,6 @@ for mesh, step, tag, camera in (
     after = simple.HierarchicalCADSmoother(Input=reader, CADFileName=os.path.join(data, step))
     render([before], "%s_input.png" % tag, camera)
     render([after], "%s_smoothed.png" % tag, camera)
+    if tag == "fig1_quads":
+        render_displacement(after, camera)
     print("wrote %s_input.png and %s_smoothed.png" % (tag, tag))

@@ -5,7 +5,8 @@ Reads the property tables of Documentation/user-guide.md (each marked with
 the README, the user guide and the help sections (Plugin/Help/*.html). For each table it checks
 that the proxy's properties are exactly the rows, that the label column is the GUI label and the
 default column the proxy's default; then every documented name is set through
-paraview.simple.SetProperties to a value different from its default and read back.
+paraview.simple.SetProperties to a value different from its default and read back. Information
+properties (the smoother's Last* outputs) are documented with the default "(output)" and read.
 """
 import html
 import os
@@ -118,7 +119,9 @@ check(sorted(tables) == sorted(PROXIES), "a property table for each proxy: %s" %
 for proxy_name, rows in sorted(tables.items()):
     proxy = make(proxy_name)
     names = [name for name, _, _ in rows]
-    actual = sorted(set(proxy.ListProperties()) - {"Input"})
+    # Internal properties are the plugin's plumbing, not for users (see the XML).
+    actual = sorted(name for name in set(proxy.ListProperties()) - {"Input"}
+                    if not proxy.GetProperty(name).SMProperty.GetIsInternal())
     check(sorted(names) == actual, "%s: the table lists every property %s" % (proxy_name, actual))
     for name, label, default in rows:
         prop = proxy.GetProperty(name)
@@ -128,6 +131,14 @@ for proxy_name, rows in sorted(tables.items()):
         check(prop.SMProperty.GetXMLLabel() == label,
               "%s.%s: label '%s' (documented '%s')"
               % (proxy_name, name, prop.SMProperty.GetXMLLabel(), label))
+        if prop.SMProperty.GetInformationOnly():
+            # Read back from the filter, never set: documented as "(output)".
+            check(default == "(output)", "%s.%s: an output, documented as such (%r)"
+                  % (proxy_name, name, default))
+            proxy.UpdatePropertyInformation()
+            check(proxy.GetPropertyValue(name) is not None, "%s.%s can be read through "
+                  "paraview.simple (%r)" % (proxy_name, name, proxy.GetPropertyValue(name)))
+            continue
         actual_default = default_as_text(proxy, name)
         check(same_default(default, actual_default),
               "%s.%s: default %r (documented %r)" % (proxy_name, name, actual_default, default))
