@@ -231,6 +231,18 @@ void GmshToVTKReference(Family family, const double g[3], double r[3])
   }
 }
 
+/// Where VTK parametric point `r` lies in the reference element itself. Only the pyramid
+/// differs: VTK's is a cube collapsed at t = 1, so every (r, s, 1) is the apex, and vtkPyramid
+/// lists its apex as (0, 0, 1); gmsh's pyramid is geometric, apex above the base centre. The
+/// base coordinates shrink towards the centre with height.
+void VTKReferenceToGeometric(Family family, const double r[3], double x[3])
+{
+  const double shrink = family == Family::Pyramid ? 1.0 - r[2] : 1.0;
+  x[0] = 0.5 + (r[0] - 0.5) * shrink;
+  x[1] = 0.5 + (r[1] - 0.5) * shrink;
+  x[2] = r[2];
+}
+
 /// Builds the mapping of one gmsh element type by matching reference node positions. Needs an
 /// initialized gmsh (caller holds the mutex).
 bool BuildCellMapping(int gmshType, CellMapping& mapping, std::string& error)
@@ -316,11 +328,12 @@ bool BuildCellMapping(int gmshType, CellMapping& mapping, std::string& error)
   const double tolerance = 1e-6 / std::max(order, 1);
   for (int v = 0; v < numNodes; ++v)
   {
+    double x[3];
+    VTKReferenceToGeometric(family, vtkPC + 3 * v, x);
     for (int g = 0; g < numNodes; ++g)
     {
-      const double d = std::abs(vtkPC[3 * v] - gmshPC[g][0]) +
-                       std::abs(vtkPC[3 * v + 1] - gmshPC[g][1]) +
-                       std::abs(vtkPC[3 * v + 2] - gmshPC[g][2]);
+      const double d = std::abs(x[0] - gmshPC[g][0]) + std::abs(x[1] - gmshPC[g][1]) +
+                       std::abs(x[2] - gmshPC[g][2]);
       if (d < tolerance)
       {
         if (taken[g] || mapping.VTKToGmsh[v] != -1)

@@ -18,6 +18,7 @@
 #include <vtkGenericCell.h>
 #include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
+#include <vtkMeshQuality.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
@@ -33,6 +34,7 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 #include <sstream>
@@ -439,6 +441,103 @@ TEST(GmshCADMeshReader, HigherOrderTrianglesAndTetsKeepGmshGeometry)
   // show even on straight-sided elements.
   EXPECT_LT(WorstInterpolationMismatch(path, 29, 6), 1e-9);    // 20-node tet
   EXPECT_LT(WorstInterpolationMismatch(path, 21, 6, 2), 1e-9); // 10-node triangle
+}
+
+TEST(GmshCADMeshReader, PyramidsKeepGmshNodeOrderAndVolume)
+{
+  // Gmsh puts pyramids between a hex-meshed box and a tet-meshed one glued to it. Their apex is
+  // (0,0,1) in both references, but VTK's pyramid is a collapsed cube: the reader used to find no
+  // gmsh node for VTK's apex and refused the mesh.
+  gmsh::initialize(0, nullptr, false);
+  gmsh::option::setNumber("General.Terminal", 0);
+  gmsh::clear();
+  gmsh::model::add("hex_tet");
+  gmsh::model::occ::addBox(0, 0, 0, 1, 1, 1, 1);
+  gmsh::model::occ::addBox(1, 0, 0, 1.05, 1, 1, 2);
+  gmsh::vectorpair glued;
+  std::vector<gmsh::vectorpair> map;
+  gmsh::model::occ::fragment({ { 3, 1 } }, { { 3, 2 } }, glued, map);
+  gmsh::model::occ::synchronize();
+  gmsh::vectorpair boundary;
+  gmsh::model::getBoundary({ { 3, 1 } }, boundary, false, false, false);
+  gmsh::vectorpair curves;
+  gmsh::model::getBoundary(boundary, curves, false, false, false);
+  for (const auto& c : curves)
+  {
+    gmsh::model::mesh::setTransfiniteCurve(c.second, 4);
+  }
+  for (const auto& f : boundary)
+  {
+    gmsh::model::mesh::setTransfiniteSurface(f.second);
+    gmsh::model::mesh::setRecombine(2, f.second);
+  }
+  gmsh::model::mesh::setTransfiniteVolume(1);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", 0.3);
+  gmsh::option::setNumber("Mesh.SaveParametric", 1);
+  gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
+  gmsh::model::mesh::generate(3);
+  const std::string path = Output("hex_tet_pyramids.msh");
+  gmsh::write(path);
+  const std::string brep = Output("hex_tet_pyramids.brep");
+  gmsh::write(brep);
+
+  const ReadResult r = Read(path, brep);
+  ASSERT_EQ(r.Errors, 0) << r.LastError;
+  OpenInGmsh(path);
+  std::vector<std::size_t> tags, nodes;
+  gmsh::model::mesh::getElementsByType(7, tags, nodes); // 5-node pyramids
+  ASSERT_GT(tags.size(), 0u);
+  // gmsh's volume of each pyramid: its Jacobian determinant integrated by gmsh's own quadrature.
+  std::vector<double> points, weights, jacobians, determinants, coordinates;
+  gmsh::model::mesh::getIntegrationPoints(7, "Gauss4", points, weights);
+  gmsh::model::mesh::getJacobians(7, points, jacobians, determinants, coordinates);
+  // gmsh 4.8's pyramid weights add up to 16/9, not the volume 4/3 of its reference pyramid (base
+  // [-1,1]^2, height 1): rescaled to integrate a constant exactly.
+  const double sum = std::accumulate(weights.begin(), weights.end(), 0.0);
+  for (double& w : weights)
+  {
+    w *= (4.0 / 3.0) / sum;
+  }
+  std::map<std::size_t, double> gmshVolume;
+  std::map<std::size_t, std::vector<std::size_t>> gmshNodes;
+  for (std::size_t e = 0; e < tags.size(); ++e)
+  {
+    for (std::size_t q = 0; q < weights.size(); ++q)
+    {
+      gmshVolume[tags[e]] += weights[q] * determinants[e * weights.size() + q];
+    }
+    gmshNodes[tags[e]].assign(nodes.begin() + 5 * e, nodes.begin() + 5 * (e + 1));
+  }
+  auto* cellTag = vtkIdTypeArray::SafeDownCast(r.Grid->GetCellData()->GetArray("GmshElementTag"));
+  auto* nodeTag = vtkIdTypeArray::SafeDownCast(r.Grid->GetPointData()->GetArray("GmshNodeTag"));
+  ASSERT_TRUE(cellTag && nodeTag);
+  std::size_t pyramids = 0;
+  double total = 0.0;
+  for (vtkIdType c = 0; c < r.Grid->GetNumberOfCells(); ++c)
+  {
+    vtkCell* cell = r.Grid->GetCell(c);
+    const double volume = cell->GetCellType() == VTK_PYRAMID ? vtkMeshQuality::PyramidVolume(cell)
+                          : cell->GetCellType() == VTK_TETRA ? vtkMeshQuality::TetVolume(cell)
+                                                             : vtkMeshQuality::HexVolume(cell);
+    total += volume;
+    if (cell->GetCellType() != VTK_PYRAMID)
+    {
+      continue;
+    }
+    ++pyramids;
+    const std::size_t tag = static_cast<std::size_t>(cellTag->GetValue(c));
+    ASSERT_TRUE(gmshVolume.count(tag)) << "cell " << c;
+    // Verdict's volume (positive: not inverted) against gmsh's, and VTK's node order is gmsh's.
+    EXPECT_GT(volume, 0.0) << "cell " << c;
+    EXPECT_NEAR(volume, gmshVolume[tag], 1e-12) << "cell " << c;
+    for (int k = 0; k < 5; ++k)
+    {
+      EXPECT_EQ(static_cast<std::size_t>(nodeTag->GetValue(cell->GetPointId(k))), gmshNodes[tag][k])
+        << "cell " << c << " node " << k;
+    }
+  }
+  EXPECT_EQ(pyramids, tags.size());
+  EXPECT_NEAR(total, 1.0 + 1.05, 1e-9); // the two boxes
 }
 
 // ---- Jacobians of the degree-4 meshes ----------------------------------------------------------
