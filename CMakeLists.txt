@@ -81,6 +81,13 @@ vtk_module_build(
   HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/HierarchicalCADSmoother"
   VERSION "${PROJECT_VERSION}"
   SOVERSION 0)
+# Only the VTK classes (HCSFILTERS_EXPORT) leave libhcsFilters.so: hcs_core, hcs_cad and the
+# private helpers are compiled with hidden visibility, so their Eigen, TBB and OpenCASCADE template
+# instances are not exported either. Exported, libgmsh's own Eigen calls bound to our copies (an ODR
+# hazard, and a bad free under ASan). Testing/Python/py_exported_symbols.py checks the list.
+get_target_property(hcs_filters_target HierarchicalCADSmoother::Filters ALIASED_TARGET)
+set_target_properties(${hcs_filters_target} PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 vtk_module_wrap_python(
   MODULES ${hcs_modules}

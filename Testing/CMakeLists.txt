@@ -58,10 +58,12 @@ foreach(source IN LISTS hcs_vtk_tests)
   get_filename_component(name "${source}" NAME_WE)
   target_include_directories(${name} SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 endforeach()
-# The reader test checks the pre-scan's element table, a private part of the module (hidden
-# symbols): it compiles that file in.
+# The reader test checks the pre-scan's element table and the Lagrange test the grid conversion,
+# private parts of the module (hidden symbols): they compile those files in.
 target_sources(TestGmshCADMeshReader PRIVATE "${PROJECT_SOURCE_DIR}/Filters/hcsMshElementTypes.cxx")
 target_include_directories(TestGmshCADMeshReader PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
+target_sources(TestLagrangeCells PRIVATE "${PROJECT_SOURCE_DIR}/Filters/hcsGridConversion.cxx")
+target_include_directories(TestLagrangeCells PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 
 # ---- Python tests ----------------------------------------------------------------------------
 set(hcs_pythonpath "${CMAKE_BINARY_DIR}/${hcs_python_destination}")

@@ -9,3 +9,5 @@ target_link_libraries(hcs_cad
   PUBLIC hcs_core
   PRIVATE hcs_warnings hcs_pedantic TKernel TKMath TKG2d TKG3d TKGeomBase TKBRep TKGeomAlgo TKTopAlgo
           TKShHealing TKXSBase TKSTEP TKIGES TKPrim TKBool TKBO)
+# Linked into the shared VTK module, whose API is its VTK classes only (see the top CMakeLists).
+set_target_properties(hcs_cad PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

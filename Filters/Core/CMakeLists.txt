@@ -5,3 +5,5 @@ add_library(hcs_core STATIC ${hcs_core_sources} ${hcs_core_headers})
 target_include_directories(hcs_core PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>")
 target_link_libraries(hcs_core PUBLIC Eigen3::Eigen TBB::tbb PRIVATE hcs_warnings hcs_pedantic)
 set_target_properties(hcs_core PROPERTIES LINKER_LANGUAGE CXX)
+# Linked into the shared VTK module, whose API is its VTK classes only (see the top CMakeLists).
+set_target_properties(hcs_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
