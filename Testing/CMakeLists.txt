@@ -58,12 +58,16 @@ foreach(source IN LISTS hcs_vtk_tests)
   get_filename_component(name "${source}" NAME_WE)
   target_include_directories(${name} SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 endforeach()
-# The reader test checks the pre-scan's element table and the Lagrange test the grid conversion,
-# private parts of the module (hidden symbols): they compile those files in.
+# The reader test checks the pre-scan's element table, the Lagrange test the grid conversion and
+# the run-summary test the node motion and run summary: private parts of the module (hidden
+# symbols), so they compile those files in.
 target_sources(TestGmshCADMeshReader PRIVATE "${PROJECT_SOURCE_DIR}/Filters/hcsMshElementTypes.cxx")
 target_include_directories(TestGmshCADMeshReader PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 target_sources(TestLagrangeCells PRIVATE "${PROJECT_SOURCE_DIR}/Filters/hcsGridConversion.cxx")
 target_include_directories(TestLagrangeCells PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
+target_sources(TestRunSummary PRIVATE "${PROJECT_SOURCE_DIR}/Filters/hcsNodeMotion.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/hcsRunSummary.cxx")
+target_include_directories(TestRunSummary PRIVATE "${PROJECT_SOURCE_DIR}/Filters")
 
 # ---- Python tests ----------------------------------------------------------------------------
 set(hcs_pythonpath "${CMAKE_BINARY_DIR}/${hcs_python_destination}")
