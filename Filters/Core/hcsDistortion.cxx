@@ -171,6 +171,23 @@ ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
 }
 
 template<int N>
+double ProvedQualityImpl(const ReferenceElement& ref, const double* X)
+{
+  if (!(MinimumDeterminantImpl<N>(ref, X) > 0.0) ||
+      CertifyPositiveSamples(ref, X) != JacobianVerdict::Valid)
+  {
+    return 0.0;
+  }
+  double sum = 0.0;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    const double eta = PointwiseDistortion<N>(QuadratureJacobian<N>(ref, X, q), 0.0);
+    sum += ref.Weight(q) * eta * eta;
+  }
+  return 1.0 / std::sqrt(sum);
+}
+
+template<int N>
 double DistortionImpl(const ReferenceElement& ref, const double* X, double delta)
 {
   // Unregularised: an element inverted anywhere is inverted (as in QualityImpl).
@@ -224,6 +241,11 @@ double ElementObjectiveNodeDerivatives(const ReferenceElement& ref,
 {
   return ref.Dimension() == 2 ? NodeDerivativesImpl<2>(ref, X, a, delta, gradient, hessian)
                               : NodeDerivativesImpl<3>(ref, X, a, delta, gradient, hessian);
+}
+
+double ProvedQuality(const ReferenceElement& ref, const double* X)
+{
+  return ref.Dimension() == 2 ? ProvedQualityImpl<2>(ref, X) : ProvedQualityImpl<3>(ref, X);
 }
 
 ElementQuality EvaluateElementQuality(const ReferenceElement& ref, const double* X)

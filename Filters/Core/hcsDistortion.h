@@ -119,6 +119,10 @@ struct ElementQuality
 /// Quality of one element with the unregularised measure (delta = 0).
 ElementQuality EvaluateElementQuality(const ReferenceElement& ref, const double* X);
 
+/// EvaluateElementQuality(ref, X).Quality without the rest: 1 / eta_e for an element proved
+/// valid, 0 otherwise (the smoother's step guard asks it for every admitted trial).
+double ProvedQuality(const ReferenceElement& ref, const double* X);
+
 /// Element distortion with the regularised point-wise measure, sqrt(sum_q W_q eta*(S_q)^2)
 /// (Eq. 4 with Eq. 2). delta = 0 gives ElementQuality::Distortion for valid elements (+inf for
 /// inverted ones); delta > 0 gives a finite value for every element, useful to rank inverted

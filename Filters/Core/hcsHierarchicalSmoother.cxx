@@ -10,6 +10,7 @@
 #include "hcsParallel.h"
 #include "hcsRegularization.h"
 #include "hcsSmoothingFrame.h"
+#include "hcsStepGuard.h"
 
 #include <algorithm>
 #include <chrono>
@@ -164,6 +165,7 @@ struct SweepTally
   double MaximumDisplacement = 0.0;
   long long Visits = 0;
   long long Moved = 0;
+  long long Rejected = 0;
 };
 
 // The progress callback of Run: a non-decreasing fraction, about every ProgressInterval visits.
@@ -255,11 +257,15 @@ public:
   SmootherRun(const SmootherRun&) = delete;
   SmootherRun& operator=(const SmootherRun&) = delete;
 
+  /// The mesh state, and the per-cell states and reference measures the next sweep uses.
   MeshState Evaluate(bool withObjective)
   {
-    return EvaluateMeshState(Mesh_, Topology_, Objective_, withObjective, Arena_);
+    return EvaluateMeshState(Mesh_, Topology_, Objective_, withObjective, Arena_, &Cells_);
   }
-  void SetDelta(double delta) { Objective_.SetDelta(delta); }
+  /// The delta of the next sweep from the last Evaluate(); returns the value to record.
+  double ChooseDelta(const MeshState& state);
+  /// Guarded visits keep every cell at or above min(floor, its own quality).
+  void SetQualityFloor(double floor) { Rules_.QualityFloor = floor; }
   long long VisitsPerSweep() const { return VisitsPerSweep_; }
 
   /// Algorithm 1's loop body: the curve, surface and interior stages. False when aborted.
@@ -270,8 +276,12 @@ private:
   void CloneGeometryPerThread(bool needGeometry);
   bool SmoothStage(const StageSchedule& stage, int sweep, SweepTally& tally, ProgressMeter& meter);
   void SmoothColour(Stage stage, const std::vector<long long>& colour, bool parallel);
-  double VisitNode(long long n, Stage stage, const GeometryModel* geometry);
-  NodeSolveResult SolveNode(long long n, Stage stage, const GeometryModel* geometry) const;
+  double VisitNode(long long n, Stage stage, const GeometryModel* geometry, int& rejected);
+  double MoveNode(long long n, Stage stage, const NodeSolveResult& solved);
+  NodeSolveResult SolveNode(long long n,
+    Stage stage,
+    const GeometryModel* geometry,
+    const StepGuard* guard) const;
   void WriteNode(long long n, Stage stage, const NodeSolveResult& solved);
 
   SmoothingMesh& Mesh_;
@@ -289,7 +299,12 @@ private:
   CurveBrackets Brackets_;
   StageSchedule Stages_[3];
   long long VisitsPerSweep_ = 0;
+  const SmootherOptions Options_;
+  CellStates Cells_;               ///< proved validity and quality of every cell
+  std::vector<double> CellDeltas_; ///< automatic delta: per cell, fixed within a sweep
+  GuardRules Rules_;
   std::vector<double> Displacements_; ///< per node of the colour being visited
+  std::vector<int> Rejections_;       ///< per node of the colour: guard refusals
   std::vector<std::unique_ptr<GeometryModel>> Clones_;
   std::vector<const GeometryModel*> Geometries_; ///< per thread; [0] = Geometry_
   bool GeometryPerThread_ = false;
@@ -333,6 +348,7 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
       options.Threads > 0 ? std::min(options.Threads, DefaultThreadCount()) : DefaultThreadCount())
   , Ranges_(EntityRanges::LookUp(geometry))
   , FaceCount_(geometry != nullptr ? geometry->NumberOfEntities(2) : 0)
+  , Options_(options)
 {
   Newton_.MaximumIterations = options.NewtonIterationsPerVisit;
   Newton_.StepTolerance = 1e-2 * options.Tolerance;
@@ -362,6 +378,7 @@ void SmootherRun::ScheduleStages(const StageNodes& nodes)
     }
   }
   Displacements_.resize(largest);
+  Rejections_.resize(largest);
 }
 
 // Stages that evaluate the CAD model run in parallel only with one model per thread
@@ -407,9 +424,11 @@ bool SmootherRun::SmoothStage(const StageSchedule& stage,
   for (const std::vector<long long>& colour : stage.Colours)
   {
     SmoothColour(stage.Kind, colour, parallel);
+    // (The place for a per-colour exchange of a distributed run: the colour's nodes are final.)
     for (std::size_t v = 0; v < colour.size(); ++v)
     {
       ++tally.Visits;
+      tally.Rejected += Rejections_[v];
       if (Displacements_[v] >= 0.0)
       {
         ++tally.Moved;
@@ -436,8 +455,8 @@ void SmootherRun::SmoothColour(Stage stage, const std::vector<long long>& colour
                                       : Geometry_;
     for (std::ptrdiff_t v = begin; v < end; ++v)
     {
-      Displacements_[static_cast<std::size_t>(v)] =
-        VisitNode(colour[static_cast<std::size_t>(v)], stage, geometry);
+      const auto i = static_cast<std::size_t>(v);
+      Displacements_[i] = VisitNode(colour[i], stage, geometry, Rejections_[i]);
     }
   };
   const auto size = static_cast<std::ptrdiff_t>(colour.size());
@@ -454,7 +473,10 @@ void SmootherRun::SmoothColour(Stage stage, const std::vector<long long>& colour
 // One node visit (Algorithm 1's smoothNode): solves, writes the node and its parameters, and
 // returns its displacement relative to its local size, or -1 when it did not move. Touches
 // nothing but node n, so visits of nodes that share no cell can run concurrently.
-double SmootherRun::VisitNode(long long n, Stage stage, const GeometryModel* geometry)
+double SmootherRun::VisitNode(long long n,
+  Stage stage,
+  const GeometryModel* geometry,
+  int& rejected)
 {
   const auto i = static_cast<std::size_t>(n);
   if (stage == Stage::Plane && Mesh_.NodeTag[i] >= 1 && Mesh_.NodeTag[i] <= FaceCount_ &&
@@ -462,11 +484,27 @@ double SmootherRun::VisitNode(long long n, Stage stage, const GeometryModel* geo
   {
     stage = Stage::Surface; // a planar mesh's interior node moves on its face
   }
-  const NodeSolveResult solved = SolveNode(n, stage, geometry);
+  rejected = 0;
+  if (!Options_.GuaranteeValidity)
+  {
+    const NodeSolveResult solved = SolveNode(n, stage, geometry, nullptr);
+    return solved.Moved ? MoveNode(n, stage, solved) : -1.0;
+  }
+  StepGuard guard(Objective_, Topology_, Cells_, Rules_, n);
+  const NodeSolveResult solved = SolveNode(n, stage, geometry, &guard);
+  rejected = guard.Rejections();
   if (!solved.Moved)
   {
     return -1.0;
   }
+  guard.Commit(solved.Position);
+  return MoveNode(n, stage, solved);
+}
+
+// Writes a solved node and returns its displacement relative to its local size.
+double SmootherRun::MoveNode(long long n, Stage stage, const NodeSolveResult& solved)
+{
+  const auto i = static_cast<std::size_t>(n);
   const double* point = Mesh_.Points.data() + 3 * n;
   const double dx = solved.Position[0] - point[0];
   const double dy = solved.Position[1] - point[1];
@@ -478,7 +516,8 @@ double SmootherRun::VisitNode(long long n, Stage stage, const GeometryModel* geo
 
 NodeSolveResult SmootherRun::SolveNode(long long n,
   Stage stage,
-  const GeometryModel* geometry) const
+  const GeometryModel* geometry,
+  const StepGuard* guard) const
 {
   const auto i = static_cast<std::size_t>(n);
   const double* point = Mesh_.Points.data() + 3 * n;
@@ -491,8 +530,16 @@ NodeSolveResult SmootherRun::SolveNode(long long n,
     {
       const ParameterRange range =
         Brackets_.Bracket(n, parameters[0], Mesh_.NodeParameters.data(), Ranges_.Curve[tag]);
-      return SolveCurveNode(
-        Objective_, *geometry, Mesh_.NodeTag[i], range, n, point, parameters[0], size, Newton_);
+      return SolveCurveNode(Objective_,
+        *geometry,
+        Mesh_.NodeTag[i],
+        range,
+        n,
+        point,
+        parameters[0],
+        size,
+        Newton_,
+        guard);
     }
     case Stage::Surface:
       return SolveSurfaceNode(Objective_,
@@ -505,13 +552,34 @@ NodeSolveResult SmootherRun::SolveNode(long long n,
         parameters[0],
         parameters[1],
         size,
-        Newton_);
+        Newton_,
+        guard);
     case Stage::Volume:
-      return SolveVolumeNode(Objective_, n, point, size, Newton_);
+      return SolveVolumeNode(Objective_, n, point, size, Newton_, guard);
     case Stage::Plane:
       break;
   }
-  return SolvePlaneNode(Objective_, Frame_, n, point, size, Newton_);
+  return SolvePlaneNode(Objective_, Frame_, n, point, size, Newton_, guard);
+}
+
+// The user's delta for every cell, or the scale-free automatic one: each cell measured against
+// its own reference measure, fixed for the sweep (theory-smoother.md section 4).
+double SmootherRun::ChooseDelta(const MeshState& state)
+{
+  if (Options_.Delta >= 0.0)
+  {
+    Objective_.SetDelta(Options_.Delta);
+    return Options_.Delta;
+  }
+  const double relative =
+    AutomaticRelativeDelta(state.MinimumRelativeDeterminant, state.Inverted > 0);
+  CellDeltas_.resize(Topology_.CellReferenceMeasure.size());
+  for (std::size_t c = 0; c < CellDeltas_.size(); ++c)
+  {
+    CellDeltas_[c] = relative * Topology_.CellReferenceMeasure[c];
+  }
+  Objective_.SetCellDeltas(CellDeltas_.data());
+  return relative;
 }
 
 void SmootherRun::WriteNode(long long n, Stage stage, const NodeSolveResult& solved)
@@ -536,14 +604,6 @@ void SmootherRun::WriteNode(long long n, Stage stage, const NodeSolveResult& sol
   }
 }
 
-// The delta of the next sweep: the user's, or the automatic one of the current mesh.
-double ChooseDelta(const SmootherOptions& options, const MeshState& state)
-{
-  return options.Delta >= 0.0
-           ? options.Delta
-           : AutomaticDelta(state.MinimumDeterminant, state.ReferenceDeterminant);
-}
-
 SweepRecord MakeRecord(int sweep, const MeshState& state, double delta, double seconds)
 {
   SweepRecord entry;
@@ -557,13 +617,27 @@ SweepRecord MakeRecord(int sweep, const MeshState& state, double delta, double s
   return entry;
 }
 
-std::string NotConvergedMessage(const SmootherResult& result, const SmootherOptions& options)
+// Every reason the run is not a success: inverted cells left, not converged. Empty on success.
+std::string StatusMessage(const SmootherResult& result, const SmootherOptions& options)
 {
   std::ostringstream message;
-  message << "not converged after " << options.MaximumSweeps
-          << " sweeps (last maximum relative displacement "
-          << (result.History.size() > 1 ? result.History.back().MaximumDisplacement : 0.0)
-          << ", tolerance " << options.Tolerance << ")";
+  if (!result.Untangled)
+  {
+    message << result.FinalInverted << " cell(s) still inverted (the input had "
+            << result.InitialInverted << ")";
+    if (options.Delta == 0.0)
+    {
+      message << "; with delta 0 the objective is infinite on inverted cells, which therefore "
+                 "cannot be untangled: use the automatic delta";
+    }
+  }
+  if (!result.Converged && !result.Aborted)
+  {
+    message << (result.Untangled ? "" : "; ") << "not converged after " << options.MaximumSweeps
+            << " sweeps (last maximum relative displacement "
+            << (result.History.size() > 1 ? result.History.back().MaximumDisplacement : 0.0)
+            << ", tolerance " << options.Tolerance << ")";
+  }
   return message.str();
 }
 
@@ -605,16 +679,27 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   const ScopedMeshReordering reordering(mesh);
   SmootherRun run(mesh, Geometry_, Options_, CollectStageNodes(mesh, Options_));
   // Sweep 0: the input state, its objective with the delta the first sweep will use.
-  double delta = ChooseDelta(Options_, run.Evaluate(false));
-  run.SetDelta(delta);
+  const MeshState input = run.Evaluate(false);
+  result.InitialInverted = input.Inverted;
+  run.SetQualityFloor(input.MinimumQuality); // 0 when the input has inverted cells
+  double delta = run.ChooseDelta(input);
   result.History.push_back(MakeRecord(0, run.Evaluate(true), delta, elapsed()));
+  auto finish = [&](long long inverted)
+  {
+    result.FinalInverted = inverted;
+    result.Untangled = inverted == 0;
+    const std::string status = StatusMessage(result, Options_);
+    result.Message =
+      result.Aborted ? result.Message + (status.empty() ? "" : "; " + status) : status;
+    return result;
+  };
 
   ProgressMeter meter(progress, Options_.MaximumSweeps, Options_.Tolerance, run.VisitsPerSweep());
   if (!meter.Start())
   {
     result.Aborted = true;
     result.Message = "aborted before the first sweep";
-    return result;
+    return finish(input.Inverted);
   }
   for (int sweep = 1; sweep <= Options_.MaximumSweeps; ++sweep)
   {
@@ -623,17 +708,17 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     {
       result.Aborted = true;
       result.Message = "aborted by the caller during sweep " + std::to_string(sweep);
-      return result;
+      return finish(run.Evaluate(false).Inverted);
     }
-    // The objective of the sweep with its own delta (monotone within the sweep), then the delta
-    // of the next sweep from the new state.
+    // The objective of the sweep with its own deltas (monotone within the sweep), then the
+    // deltas of the next sweep from the new state.
     const MeshState state = run.Evaluate(true);
     result.History.push_back(MakeRecord(sweep, state, delta, elapsed()));
     result.History.back().MaximumDisplacement = tally.MaximumDisplacement;
     result.History.back().NodeVisits = tally.Visits;
     result.History.back().MovedNodes = tally.Moved;
-    delta = ChooseDelta(Options_, state);
-    run.SetDelta(delta);
+    result.History.back().RejectedSteps = tally.Rejected;
+    delta = run.ChooseDelta(state);
     // Line 20 of Algorithm 1.
     if (tally.MaximumDisplacement < Options_.Tolerance)
     {
@@ -643,11 +728,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     meter.AfterSweep(sweep, tally.MaximumDisplacement);
   }
   meter.Finish();
-  if (!result.Converged)
-  {
-    result.Message = NotConvergedMessage(result, Options_);
-  }
-  return result;
+  return finish(result.History.back().InvertedCount);
 }
 
 } // namespace hcs

@@ -31,8 +31,11 @@ struct SmootherOptions
   /// element size (mean edge length of its cells on the input mesh), is below Tolerance.
   double Tolerance = 1e-2;
   int MaximumSweeps = 100;
-  /// < 0: automatic, AutomaticDelta() of the mesh's minimum determinant, recomputed before
-  /// every sweep (large while the mesh is tangled, negligible once it is valid).
+  /// >= 0: this delta for every cell (units of det S, length^n). < 0: automatic and scale-free,
+  /// recomputed before every sweep: cell c gets delta_rel * tau_c, tau_c its own reference
+  /// measure (SmoothingTopology::CellReferenceMeasure, from the input mesh), delta_rel from
+  /// AutomaticRelativeDelta (Escobar's rule on
+  /// the smallest relative determinant while some cell is inverted, 1e-9 once none is).
   double Delta = -1.0;
   bool SmoothCurves = true;
   bool SmoothSurfaces = true;
@@ -45,28 +48,43 @@ struct SmootherOptions
   /// nodes use one GeometryModel::CloneForThread() per thread; if the model gives none, those
   /// stages run on the calling thread.
   int Threads = 0;
+  /// The validity guarantee (hcsStepGuard.h): a node never moves so that a cell around it that
+  /// was proved valid is not any more, or below min(input minimum quality, its own quality);
+  /// where cells are inverted their number around the node never grows. Off: the objective
+  /// alone decides (the paper's method).
+  bool GuaranteeValidity = true;
 };
 
 struct SweepRecord
 {
-  int Sweep = 0;                    ///< 0 = the input state
-  double Objective = 0.0;           ///< global objective after the sweep, with its delta
-  double Delta = 0.0;               ///< delta used in this sweep (sweep 0: the initial one)
+  int Sweep = 0;          ///< 0 = the input state
+  double Objective = 0.0; ///< global objective after the sweep, with its delta
+  /// Delta used in this sweep (sweep 0: the initial one): Options.Delta when fixed; with the
+  /// automatic delta the RELATIVE delta_rel (cell c used delta_rel * its reference measure).
+  double Delta = 0.0;
   double MaximumDisplacement = 0.0; ///< largest node move / local size in the sweep
   double MinimumQuality = 0.0;      ///< inverted cells count as quality 0
   double MeanQuality = 0.0;
-  long long InvertedCount = 0;
-  long long NodeVisits = 0; ///< node visits in this sweep
-  long long MovedNodes = 0; ///< visits that moved their node
-  double Seconds = 0.0;     ///< wall time since Run() started
+  long long InvertedCount = 0; ///< cells not proved valid (hcsJacobianValidity.h)
+  long long NodeVisits = 0;    ///< node visits in this sweep
+  long long MovedNodes = 0;    ///< visits that moved their node
+  long long RejectedSteps = 0; ///< line-search trials the validity guard refused
+  double Seconds = 0.0;        ///< wall time since Run() started
 };
 
 struct SmootherResult
 {
+  /// The largest relative node displacement of the last sweep was below the tolerance.
   bool Converged = false;
+  /// Independent of Converged: no cell of the output is inverted (every cell proved valid).
+  bool Untangled = false;
   bool Aborted = false;
+  long long InitialInverted = 0; ///< cells of the input not proved valid
+  long long FinalInverted = 0;   ///< cells of the output not proved valid
   std::vector<SweepRecord> History;
-  std::string Message; ///< empty on success; the reason otherwise (invalid input, abort)
+  /// Empty when converged and untangled; otherwise every reason, e.g. "3 cells are still
+  /// inverted (the input had 12)", "not converged after ...", invalid input, abort.
+  std::string Message;
 };
 
 class HierarchicalSmoother

@@ -68,7 +68,8 @@ double LocalObjective::Value(long long node, const double x[3]) const
     const auto slot = static_cast<std::size_t>(k);
     const long long cell = Topology_->NodeCells[slot];
     GatherCell(cell, Topology_->NodeLocalIndex[slot], y, X);
-    value += ElementObjective(*Topology_->CellReference[static_cast<std::size_t>(cell)], X, Delta_);
+    value += ElementObjective(
+      *Topology_->CellReference[static_cast<std::size_t>(cell)], X, CellDelta(cell));
   }
   return value;
 }
@@ -95,7 +96,7 @@ double LocalObjective::Derivatives(long long node,
     double ge[3];
     double he[9];
     value += ElementObjectiveNodeDerivatives(
-      *Topology_->CellReference[static_cast<std::size_t>(cell)], X, a, Delta_, ge, he);
+      *Topology_->CellReference[static_cast<std::size_t>(cell)], X, a, CellDelta(cell), ge, he);
     for (int i = 0; i < d; ++i)
     {
       g[i] += ge[i];
@@ -156,7 +157,8 @@ double LocalObjective::GlobalValue() const
   for (long long c = 0; c < Mesh_->NumberOfCells(); ++c)
   {
     GatherCell(c, -1, nullptr, X);
-    value += ElementObjective(*Topology_->CellReference[static_cast<std::size_t>(c)], X, Delta_);
+    value +=
+      ElementObjective(*Topology_->CellReference[static_cast<std::size_t>(c)], X, CellDelta(c));
   }
   return value;
 }

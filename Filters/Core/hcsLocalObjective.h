@@ -31,8 +31,22 @@ public:
     const double* coordinates,
     const PlanarFrame* plane);
 
-  void SetDelta(double delta) { Delta_ = delta; }
+  /// One delta for every cell (units of det S); forgets per-cell deltas.
+  void SetDelta(double delta)
+  {
+    Delta_ = delta;
+    CellDeltas_ = nullptr;
+  }
+  /// One delta per cell (NumberOfCells() doubles, owned by the caller, may change between
+  /// sweeps): the scale-free regularization measures each cell against its own size.
+  void SetCellDeltas(const double* deltas) { CellDeltas_ = deltas; }
+  /// The delta of the one-delta mode (meaningless with per-cell deltas).
   double Delta() const { return Delta_; }
+  /// The delta cell `cell` is evaluated with.
+  double CellDelta(long long cell) const
+  {
+    return CellDeltas_ != nullptr ? CellDeltas_[static_cast<std::size_t>(cell)] : Delta_;
+  }
 
   /// f_v with node `node` moved to xyz position x (other nodes at the working coordinates).
   double Value(long long node, const double x[3]) const;
@@ -75,6 +89,7 @@ private:
   const PlanarFrame* Plane_;
   int Dimension_;
   double Delta_ = 0.0;
+  const double* CellDeltas_ = nullptr;
 };
 
 } // namespace hcs

@@ -27,6 +27,7 @@ struct Partial
   double MinimumQuality = std::numeric_limits<double>::infinity();
   double SumQuality = 0.0;
   double SumMeasure = 0.0;
+  double MinimumRelativeDeterminant = std::numeric_limits<double>::infinity();
   long long Inverted = 0;
 };
 
@@ -35,7 +36,8 @@ void EvaluateBlock(const SmoothingTopology& topology,
   bool withObjective,
   long long first,
   long long end,
-  Partial& p)
+  Partial& p,
+  CellStates* cells)
 {
   double X[MaximumElementCoordinates];
   for (long long c = first; c < end; ++c)
@@ -43,6 +45,15 @@ void EvaluateBlock(const SmoothingTopology& topology,
     const ReferenceElement& ref = *topology.CellReference[static_cast<std::size_t>(c)];
     objective.GatherCell(c, -1, nullptr, X);
     const ElementQuality quality = EvaluateElementQuality(ref, X);
+    const double reference = topology.CellReferenceMeasure[static_cast<std::size_t>(c)];
+    if (cells != nullptr)
+    {
+      const auto i = static_cast<std::size_t>(c);
+      cells->Valid[i] = quality.Inverted ? 0 : 1;
+      cells->Quality[i] = quality.Quality;
+    }
+    p.MinimumRelativeDeterminant =
+      std::min(p.MinimumRelativeDeterminant, quality.MinimumDeterminant / reference);
     p.MinimumDeterminant = std::min(p.MinimumDeterminant, quality.MinimumDeterminant);
     p.MinimumQuality = std::min(p.MinimumQuality, quality.Quality);
     p.SumQuality += quality.Quality;
@@ -50,7 +61,7 @@ void EvaluateBlock(const SmoothingTopology& topology,
     p.SumMeasure += std::abs(ElementMeasure(ref, X));
     if (withObjective)
     {
-      p.Objective += ElementObjective(ref, X, objective.Delta());
+      p.Objective += ElementObjective(ref, X, objective.CellDelta(c));
     }
   }
 }
@@ -61,10 +72,17 @@ MeshState EvaluateMeshState(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const LocalObjective& objective,
   bool withObjective,
-  ThreadArena& arena)
+  ThreadArena& arena,
+  CellStates* cells)
 {
-  const long long cells = mesh.NumberOfCells();
-  const long long blocks = (cells + BlockSize - 1) / BlockSize;
+  if (cells != nullptr)
+  {
+    const auto n = static_cast<std::size_t>(mesh.NumberOfCells());
+    cells->Valid.resize(n);
+    cells->Quality.resize(n);
+  }
+  const long long count = mesh.NumberOfCells();
+  const long long blocks = (count + BlockSize - 1) / BlockSize;
   std::vector<Partial> partials(static_cast<std::size_t>(blocks));
   arena.ParallelFor(blocks,
     1,
@@ -76,8 +94,9 @@ MeshState EvaluateMeshState(const SmoothingMesh& mesh,
           objective,
           withObjective,
           b * BlockSize,
-          std::min(cells, (b + 1) * BlockSize),
-          partials[static_cast<std::size_t>(b)]);
+          std::min(count, (b + 1) * BlockSize),
+          partials[static_cast<std::size_t>(b)],
+          cells);
       }
     });
   Partial total;
@@ -88,17 +107,20 @@ MeshState EvaluateMeshState(const SmoothingMesh& mesh,
     total.MinimumQuality = std::min(total.MinimumQuality, p.MinimumQuality);
     total.SumQuality += p.SumQuality;
     total.SumMeasure += p.SumMeasure;
+    total.MinimumRelativeDeterminant =
+      std::min(total.MinimumRelativeDeterminant, p.MinimumRelativeDeterminant);
     total.Inverted += p.Inverted;
   }
   MeshState state;
   state.Objective = total.Objective;
   state.Inverted = total.Inverted;
-  if (cells > 0)
+  if (count > 0)
   {
     state.MinimumDeterminant = total.MinimumDeterminant;
+    state.MinimumRelativeDeterminant = total.MinimumRelativeDeterminant;
     state.MinimumQuality = total.MinimumQuality;
-    state.MeanQuality = total.SumQuality / static_cast<double>(cells);
-    const double mean = total.SumMeasure / static_cast<double>(cells);
+    state.MeanQuality = total.SumQuality / static_cast<double>(count);
+    const double mean = total.SumMeasure / static_cast<double>(count);
     state.ReferenceDeterminant = mean > 0.0 ? mean : 1.0;
   }
   return state;

@@ -11,7 +11,8 @@
 //      (the quadratic model is not trusted further, and on a periodic surface a long step would
 //      jump across the seam to an unrelated place);
 //   3. Armijo backtracking; a trial point outside the parameter domain (edge range, trimmed
-//      face) counts as a failed trial, so the step stays inside;
+//      face), or one the problem does not admit (the validity guard), counts as a failed
+//      trial, so the step stays inside;
 //   4. if Newton fails, steepest descent with the same backtracking; if that fails too the
 //      node stays where it is.
 // Everything is fixed-size Eigen: no heap allocation per visit.
@@ -119,6 +120,7 @@ bool IsPositiveDefinite(const Eigen::Matrix<double, K, K>& H)
 ///   double Derivatives(const Eigen::Matrix<double,K,1>& q, Eigen::Matrix<double,K,1>& g,
 ///     Eigen::Matrix<double,K,K>& H, Eigen::Matrix<double,3,K>& J, double x[3]) const;
 ///   void LimitStep(Eigen::Matrix<double,K,1>& p) const;  // e.g. at most half a period
+///   bool Admits(const double x[3]) const;  // may the point move to x (a validity guard)?
 /// x receives the mapped point of the final q. Every accepted step strictly decreases value.
 template<class Problem>
 NewtonStatistics MinimizeNewton(const Problem& problem,
@@ -152,6 +154,12 @@ NewtonStatistics MinimizeNewton(const Problem& problem,
     ++statistics.Evaluations;
     if (!(std::isfinite(trialValue) && trialValue < value &&
           trialValue <= value + options.ArmijoFactor * alpha * slope))
+    {
+      return false;
+    }
+    // The validity guard (hcsStepGuard.h) is asked only about trials the line search would
+    // take: a refused one is a failed trial, the step is halved.
+    if (!problem.Admits(xTrial))
     {
       return false;
     }

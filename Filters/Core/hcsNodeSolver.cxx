@@ -248,12 +248,18 @@ public:
   using Vector = Eigen::Matrix<double, Unknowns, 1>;
   using Matrix = Eigen::Matrix<double, Unknowns, Unknowns>;
 
-  MappedObjective(const Objective& objective, long long node, const Map& map)
+  MappedObjective(const Objective& objective,
+    long long node,
+    const Map& map,
+    const StepGuard* guard = nullptr)
     : Objective_(objective)
     , Node(node)
     , Parameterization_(map)
+    , Guard_(guard)
   {
   }
+
+  bool Admits(const double x[3]) const { return Guard_ == nullptr || Guard_->Admits(x); }
 
   const Map& Parameterization() const { return Parameterization_; }
   bool Normalize(Vector& q) const { return Parameterization_.Normalize(q); }
@@ -317,6 +323,7 @@ private:
   const Objective& Objective_;
   long long Node;
   Map Parameterization_;
+  const StepGuard* Guard_;
 };
 
 // Common driver: start at q0 (whose image may differ slightly from the stored position), and
@@ -328,7 +335,8 @@ NodeSolveResult Solve(const LocalObjective& objective,
   const double position[3],
   Eigen::Matrix<double, Map::Unknowns, 1> q,
   double localSize,
-  const NewtonOptions& options)
+  const NewtonOptions& options,
+  const StepGuard* guard)
 {
   // Every evaluation of the visit goes through the node's stencil (set up once, see
   // hcsNodeStencil.h).
@@ -340,7 +348,7 @@ NodeSolveResult Solve(const LocalObjective& objective,
   {
     result.Position[k] = position[k];
   }
-  const MappedObjective<Map> problem(stencil, node, map);
+  const MappedObjective<Map> problem(stencil, node, map, guard);
   if (!problem.Normalize(q))
   {
     return result; // the stored parameters are outside the domain: leave the node alone
@@ -398,7 +406,8 @@ bool TangentPlaneStep(const LocalObjective& objective,
   double& v,
   double& value,
   double localSize,
-  const NewtonOptions& options)
+  const NewtonOptions& options,
+  const StepGuard* guard)
 {
   double du[3];
   double dv[3];
@@ -466,7 +475,8 @@ bool TangentPlaneStep(const LocalObjective& objective,
       map.Point(q, xTrial);
       const double trialValue = objective.Value(node, xTrial);
       if (std::isfinite(trialValue) && trialValue < value &&
-          trialValue <= value + options.ArmijoFactor * alpha * slope)
+          trialValue <= value + options.ArmijoFactor * alpha * slope &&
+          (guard == nullptr || guard->Admits(xTrial)))
       {
         u = q(0);
         v = q(1);
@@ -485,10 +495,11 @@ NodeSolveResult SolveVolumeNode(const LocalObjective& objective,
   long long node,
   const double position[3],
   double localSize,
-  const NewtonOptions& options)
+  const NewtonOptions& options,
+  const StepGuard* guard)
 {
   const Eigen::Vector3d q(position[0], position[1], position[2]);
-  return Solve(objective, node, IdentityMap{}, position, q, localSize, options);
+  return Solve(objective, node, IdentityMap{}, position, q, localSize, options, guard);
 }
 
 NodeSolveResult SolvePlaneNode(const LocalObjective& objective,
@@ -496,12 +507,13 @@ NodeSolveResult SolvePlaneNode(const LocalObjective& objective,
   long long node,
   const double position[3],
   double localSize,
-  const NewtonOptions& options)
+  const NewtonOptions& options,
+  const StepGuard* guard)
 {
   double y[2];
   plane.Project(position, y);
   const Eigen::Vector2d q(y[0], y[1]);
-  return Solve(objective, node, PlaneMap{ &plane }, position, q, localSize, options);
+  return Solve(objective, node, PlaneMap{ &plane }, position, q, localSize, options, guard);
 }
 
 NodeSolveResult SolveCurveNode(const LocalObjective& objective,
@@ -512,12 +524,13 @@ NodeSolveResult SolveCurveNode(const LocalObjective& objective,
   const double position[3],
   double t,
   double localSize,
-  const NewtonOptions& options)
+  const NewtonOptions& options,
+  const StepGuard* guard)
 {
   Eigen::Matrix<double, 1, 1> q;
   q(0) = t;
-  NodeSolveResult result =
-    Solve(objective, node, CurveMap{ &geometry, tag, range }, position, q, localSize, options);
+  NodeSolveResult result = Solve(
+    objective, node, CurveMap{ &geometry, tag, range }, position, q, localSize, options, guard);
   if (!result.Moved)
   {
     result.Parameters[0] = t;
@@ -536,11 +549,12 @@ NodeSolveResult SolveSurfaceNodeOn(const LocalObjective& objective,
   double u,
   double v,
   double localSize,
-  const NewtonOptions& options)
+  const NewtonOptions& options,
+  const StepGuard* guard)
 {
   const int tag = map.Tag;
   NodeSolveResult result =
-    Solve(objective, node, map, position, Eigen::Vector2d(u, v), localSize, options);
+    Solve(objective, node, map, position, Eigen::Vector2d(u, v), localSize, options, guard);
   if (!result.Moved)
   {
     result.Parameters[0] = u;
@@ -558,7 +572,7 @@ NodeSolveResult SolveSurfaceNodeOn(const LocalObjective& objective,
     }
     double x[3] = { result.Position[0], result.Position[1], result.Position[2] };
     double value = result.FinalValue;
-    if (!TangentPlaneStep(objective, map, node, x, qu, qv, value, localSize, options) ||
+    if (!TangentPlaneStep(objective, map, node, x, qu, qv, value, localSize, options, guard) ||
         !(value < result.FinalValue))
     {
       break;
@@ -569,7 +583,7 @@ NodeSolveResult SolveSurfaceNodeOn(const LocalObjective& objective,
     result.Parameters[0] = qu;
     result.Parameters[1] = qv;
     const NodeSolveResult again =
-      Solve(objective, node, map, x, Eigen::Vector2d(qu, qv), localSize, options);
+      Solve(objective, node, map, x, Eigen::Vector2d(qu, qv), localSize, options, guard);
     if (again.Moved && again.FinalValue < result.FinalValue)
     {
       result.FinalValue = again.FinalValue;
@@ -592,7 +606,8 @@ NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
   double u,
   double v,
   double localSize,
-  const NewtonOptions& options)
+  const NewtonOptions& options,
+  const StepGuard* guard)
 {
   // A node outside its trimmed face (the overhang of a tangled mesh, as in the paper's Fig. 1)
   // must still be able to move back: confining its steps to the face would freeze it where it
@@ -610,12 +625,13 @@ NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
                       geometry.SurfaceContains(tag, qu, qv);
   map.Allowed = inside ? SurfaceMap::Domain::UVBox : SurfaceMap::Domain::WidenedUVBox;
   NodeSolveResult result =
-    SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options);
+    SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options, guard);
   if (inside && result.Moved &&
       !geometry.SurfaceContains(tag, result.Parameters[0], result.Parameters[1]))
   {
     map.Allowed = SurfaceMap::Domain::TrimmedFace;
-    result = SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options);
+    result =
+      SolveSurfaceNodeOn(objective, geometry, map, node, position, u, v, localSize, options, guard);
   }
   return result;
 }

@@ -8,12 +8,14 @@
 // H_uv = J^T H_x J + sum_k (df/dx_k) d2phi_k/du_i du_j with J = [phi_u phi_v].
 //
 // Every solver returns the new position only if it strictly lowers f_v below its value at the
-// node's current stored position, so a visit never increases the objective.
+// node's current stored position, so a visit never increases the objective. With a guard
+// (hcsStepGuard.h) every accepted step is also one the guard admits.
 #pragma once
 
 #include "hcsGeometryModel.h"
 #include "hcsLocalObjective.h"
 #include "hcsNewtonMinimizer.h"
+#include "hcsStepGuard.h"
 
 namespace hcs
 {
@@ -33,7 +35,8 @@ NodeSolveResult SolveVolumeNode(const LocalObjective& objective,
   long long node,
   const double position[3],
   double localSize,
-  const NewtonOptions& options);
+  const NewtonOptions& options,
+  const StepGuard* guard = nullptr);
 
 /// Node of a planar 2D mesh moving freely in the mesh plane (no face geometry available).
 NodeSolveResult SolvePlaneNode(const LocalObjective& objective,
@@ -41,7 +44,8 @@ NodeSolveResult SolvePlaneNode(const LocalObjective& objective,
   long long node,
   const double position[3],
   double localSize,
-  const NewtonOptions& options);
+  const NewtonOptions& options,
+  const StepGuard* guard = nullptr);
 
 /// Node on curve `tag` with parameter t (range: the edge's, periodic ranges wrap).
 NodeSolveResult SolveCurveNode(const LocalObjective& objective,
@@ -52,7 +56,8 @@ NodeSolveResult SolveCurveNode(const LocalObjective& objective,
   const double position[3],
   double t,
   double localSize,
-  const NewtonOptions& options);
+  const NewtonOptions& options,
+  const StepGuard* guard = nullptr);
 
 /// Node on face `tag` with parameters (u,v); trial points outside the trimmed face are rejected.
 NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
@@ -65,7 +70,8 @@ NodeSolveResult SolveSurfaceNode(const LocalObjective& objective,
   double u,
   double v,
   double localSize,
-  const NewtonOptions& options);
+  const NewtonOptions& options,
+  const StepGuard* guard = nullptr);
 
 /// f_gamma(t) = f_v(gamma(t)) with its first and second derivative in t (Eq. 9-10).
 double CurveObjectiveDerivatives(const LocalObjective& objective,

@@ -17,8 +17,6 @@ NodeStencil::NodeStencil(const LocalObjective& objective, long long node, const 
   , Dimension_(objective.ElementCoordinateDimension())
 {
   objective.ToElementCoordinates(x0, Y0_);
-  Delta_ = objective.Delta();
-  FourDeltaSquared_ = 4.0 * Delta_ * Delta_;
   if (Dimension_ == 2)
   {
     Build<2>(objective, Y0_);
@@ -59,26 +57,28 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
     const int a = topology.NodeLocalIndex[slot];
     const ReferenceElement& ref = *topology.CellReference[cell];
     const long long* nodes = mesh.CellConnectivity.data() + mesh.CellOffsets[cell];
+    // Each cell keeps its own delta (the scale-free regularization: delta per cell).
+    const double delta = objective.CellDelta(static_cast<long long>(cell));
     // The linear cells with their node count known at compile time (unrolled loops).
     switch (ref.NumberOfNodes())
     {
       case 3:
-        term = AddCellTerms<N, 3>(ref, nodes, a, coordinates, y0, term);
+        term = AddCellTerms<N, 3>(ref, nodes, a, coordinates, y0, delta, term);
         break;
       case 4:
-        term = AddCellTerms<N, 4>(ref, nodes, a, coordinates, y0, term);
+        term = AddCellTerms<N, 4>(ref, nodes, a, coordinates, y0, delta, term);
         break;
       case 5:
-        term = AddCellTerms<N, 5>(ref, nodes, a, coordinates, y0, term);
+        term = AddCellTerms<N, 5>(ref, nodes, a, coordinates, y0, delta, term);
         break;
       case 6:
-        term = AddCellTerms<N, 6>(ref, nodes, a, coordinates, y0, term);
+        term = AddCellTerms<N, 6>(ref, nodes, a, coordinates, y0, delta, term);
         break;
       case 8:
-        term = AddCellTerms<N, 8>(ref, nodes, a, coordinates, y0, term);
+        term = AddCellTerms<N, 8>(ref, nodes, a, coordinates, y0, delta, term);
         break;
       default:
-        term = AddCellTerms<N, 0>(ref, nodes, a, coordinates, y0, term);
+        term = AddCellTerms<N, 0>(ref, nodes, a, coordinates, y0, delta, term);
         break;
     }
   }
@@ -93,6 +93,7 @@ NodeStencil::Term* NodeStencil::AddCellTerms(const ReferenceElement& ref,
   int a,
   const double* coordinates,
   const double* y0,
+  double delta,
   Term* term) const
 {
   const int count = K > 0 ? K : ref.NumberOfNodes();
@@ -128,13 +129,14 @@ NodeStencil::Term* NodeStencil::AddCellTerms(const ReferenceElement& ref,
         }
       }
     }
-    SetTerm<N>(S, B + N * a, ref.Weight(q), *term);
+    SetTerm<N>(S, B + N * a, ref.Weight(q), delta, *term);
   }
   return term;
 }
 
 template<int N>
-void NodeStencil::SetTerm(const double* S, const double* b, double weight, Term& term) const
+void NodeStencil::SetTerm(const double* S, const double* b, double weight, double delta, Term& term)
+  const
 {
   // cof(S): row i is the cross product of the other two rows (3D); the rotated rows in 2D.
   double C[N * N];
@@ -184,9 +186,11 @@ void NodeStencil::SetTerm(const double* S, const double* b, double weight, Term&
   term.F0 = F;
   term.BB = bb;
   term.Weight = weight;
+  term.Delta = delta;
+  term.FourDeltaSquared = 4.0 * delta * delta;
   // The warm start of Factor: h and h^(-1/3) at the centre.
-  const double r = std::sqrt(sigma * sigma + FourDeltaSquared_);
-  const double h = sigma >= 0.0 ? 0.5 * (sigma + r) : 0.5 * FourDeltaSquared_ / (r - sigma);
+  const double r = std::sqrt(sigma * sigma + term.FourDeltaSquared);
+  const double h = sigma >= 0.0 ? 0.5 * (sigma + r) : 0.5 * term.FourDeltaSquared / (r - sigma);
   term.Root0 = N == 3 && h > 0.0 ? InverseCubeRoot(h) : 0.0;
   term.InvH0 = term.Root0 * term.Root0 * term.Root0;
 }
@@ -225,7 +229,7 @@ inline bool NodeStencil::Factor(const Term& term,
   {
     if (sigma > 0.0)
     {
-      const double r = std::sqrt(sigma * sigma + FourDeltaSquared_);
+      const double r = std::sqrt(sigma * sigma + term.FourDeltaSquared);
       const double h = 0.5 * (sigma + r);
       const double eps = h * term.InvH0 - 1.0;
       if (eps < 0.01 && eps > -0.01)
@@ -245,7 +249,7 @@ inline bool NodeStencil::Factor(const Term& term,
       }
     }
   }
-  return GeneralFactor<N>(sigma, Delta_, derivatives, P, dP, d2P);
+  return GeneralFactor<N>(sigma, term.Delta, derivatives, P, dP, d2P);
 }
 
 template<int N>

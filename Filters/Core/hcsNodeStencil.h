@@ -31,8 +31,8 @@ class ReferenceElement;
 class NodeStencil
 {
 public:
-  /// Terms of node `node` of `objective` (at its current delta and working coordinates) with
-  /// the node at xyz position x0. The objective and its coordinates must not change while the
+  /// Terms of node `node` of `objective` (at its current per-cell deltas and working coordinates)
+  /// with the node at xyz position x0. The objective and its coordinates must not change while the
   /// stencil is used.
   NodeStencil(const LocalObjective& objective, long long node, const double x0[3]);
 
@@ -59,6 +59,8 @@ private:
     double Weight; // W_q
     double Root0;  // h(det S0)^(-1/3) (0 when h = 0)
     double InvH0;  // 1 / h(det S0) (0 when h = 0)
+    double Delta;  // the cell's delta (LocalObjective::CellDelta)
+    double FourDeltaSquared;
   };
   const Term* Terms() const { return Overflow_.empty() ? Inline_.data() : Overflow_.data(); }
   template<int N>
@@ -69,9 +71,10 @@ private:
     int a,
     const double* coordinates,
     const double* y0,
+    double delta,
     Term* term) const;
   template<int N>
-  void SetTerm(const double* S, const double* b, double weight, Term& term) const;
+  void SetTerm(const double* S, const double* b, double weight, double delta, Term& term) const;
   template<int N>
   bool Factor(const Term& term, double sigma, bool derivatives, double& P, double& dP, double& d2P)
     const;
@@ -85,8 +88,6 @@ private:
   int Dimension_;
   int Count_ = 0;
   double Y0_[3] = { 0, 0, 0 }; // x0 in element coordinates
-  double Delta_ = 0.0;
-  double FourDeltaSquared_ = 0.0;
   std::array<Term, InlineTerms> Inline_;
   std::vector<Term> Overflow_;
 };

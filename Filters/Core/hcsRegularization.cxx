@@ -69,4 +69,17 @@ double AutomaticDelta(double minimumDeterminant,
   return reference * relative;
 }
 
+double AutomaticRelativeDelta(double minimumRelativeDeterminant,
+  bool tangled,
+  const AutomaticDeltaOptions& options)
+{
+  if (!tangled)
+  {
+    return options.MinimumDelta;
+  }
+  const double eps = options.Epsilon;
+  const double gap = std::max(eps - minimumRelativeDeterminant, 0.0);
+  return std::max(std::sqrt(eps * gap), options.MinimumDelta);
+}
+
 } // namespace hcs

@@ -51,4 +51,17 @@ double AutomaticDelta(double minimumDeterminant,
   double referenceDeterminant = 1.0,
   const AutomaticDeltaOptions& options = AutomaticDeltaOptions());
 
+/// The relative delta of the scale-free regularization (the smoother's default): every cell c
+/// is regularised with delta_c = delta_rel * tau_c, tau_c its own reference measure (the measure
+/// of the ideal-shaped cell with its mean edge length), so a graded mesh is treated like a
+/// uniform one. m = min_c (min det S_c / tau_c) over the cells, tangled = some cell is not proved
+/// valid:
+///   tangled:   delta_rel = max(sqrt(Epsilon * max(Epsilon - m, 0)), MinimumDelta)
+///   otherwise: delta_rel = MinimumDelta
+/// A valid mesh gets the floor whatever its worst cell (a sliver of relative determinant 1e-6 is
+/// valid and keeps its barrier); a tangled one Escobar's rule, relative to each cell's size.
+double AutomaticRelativeDelta(double minimumRelativeDeterminant,
+  bool tangled,
+  const AutomaticDeltaOptions& options = AutomaticDeltaOptions());
+
 } // namespace hcs

@@ -2,6 +2,7 @@
 
 #include "hcsReferenceElement.h"
 
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -44,6 +45,37 @@ constexpr int PyramidEdges[8][2] = { { 0, 1 },
   { 2, 4 },
   { 3, 4 } };
 } // namespace
+
+double IdealMeanEdgeLength(ElementType type)
+{
+  // Built once per type.
+  static const std::array<double, NumberOfElementTypes> lengths = []()
+  {
+    std::array<double, NumberOfElementTypes> values{};
+    for (int t = 0; t < NumberOfElementTypes; ++t)
+    {
+      const ReferenceElement& ref = ReferenceElement::Get(static_cast<ElementType>(t));
+      int count = 0;
+      const int(*edges)[2] = ElementEdges(ref.Type(), count);
+      const int d = ref.Dimension();
+      double sum = 0.0;
+      for (int e = 0; e < count; ++e)
+      {
+        double squared = 0.0;
+        for (int k = 0; k < d; ++k)
+        {
+          const double delta =
+            ref.IdealNodes()[edges[e][0] * d + k] - ref.IdealNodes()[edges[e][1] * d + k];
+          squared += delta * delta;
+        }
+        sum += std::sqrt(squared);
+      }
+      values[static_cast<std::size_t>(t)] = sum / count;
+    }
+    return values;
+  }();
+  return lengths[static_cast<std::size_t>(type)];
+}
 
 const int (*ElementEdges(ElementType type, int& count))[2]
 {
@@ -223,6 +255,21 @@ SmoothingTopology SmoothingTopology::Build(const SmoothingMesh& mesh)
   {
     const double size = count[n] > 0 ? sum[n] / count[n] : 0.0;
     topology.LocalSize[n] = size > 0.0 ? size : fallback;
+  }
+  topology.CellReferenceMeasure.resize(cells);
+  for (std::size_t c = 0; c < cells; ++c)
+  {
+    const ElementType type = mesh.CellTypes[c];
+    const long long* cellNodes = mesh.CellConnectivity.data() + mesh.CellOffsets[c];
+    double size = 0.0;
+    const int corners = ElementNodeCount(type);
+    for (int a = 0; a < corners; ++a)
+    {
+      size += topology.LocalSize[static_cast<std::size_t>(cellNodes[a])];
+    }
+    const double relative = size / corners / IdealMeanEdgeLength(type);
+    topology.CellReferenceMeasure[c] =
+      ElementDimension(type) == 2 ? relative * relative : relative * relative * relative;
   }
   return topology;
 }

@@ -55,6 +55,9 @@ std::string ValidateSmoothingMesh(const SmoothingMesh& mesh);
 /// `count` receives the number of edges (3, 4, 6, 12, 9, 8).
 const int (*ElementEdges(ElementType type, int& count))[2];
 
+/// Mean edge length of the ideal (unit-measure) element of a type, over its corner edges.
+double IdealMeanEdgeLength(ElementType type);
+
 /// Derived, read-only data built once per Run(): what each node visit needs besides coordinates.
 struct SmoothingTopology
 {
@@ -70,6 +73,12 @@ struct SmoothingTopology
   /// Mean length of the edges of the cells around each node, measured on the input mesh: the
   /// scale of the displacement convergence test. Never zero (falls back to the mesh mean).
   std::vector<double> LocalSize;
+
+  /// The target size of each cell in the units of det S: the measure of the ideal-shaped cell of
+  /// its type whose edges have the mean LocalSize of its corner nodes. Measured on the input
+  /// mesh and fixed for the run: the scale of the per-cell regularization (a tangled or
+  /// collapsing cell keeps the size its neighbourhood had). Positive.
+  std::vector<double> CellReferenceMeasure;
 
   /// Largest number of cells around one node.
   int MaximumValence = 0;
