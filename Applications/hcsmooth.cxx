@@ -6,7 +6,8 @@
 // can be checked before the work is checked first (input and CAD are regular files, the outputs
 // can be written and are not the input), and the outputs are written atomically (a temporary file
 // renamed into place), so a failure never leaves a half file or a clobbered one. Exits with a
-// non-zero code on any failure, so that scripts can rely on it.
+// non-zero code on any failure, so that scripts can rely on it (3: written, but inverted cells
+// remain).
 #include "hcsFileChecks.h"
 #include "vtkGmshCADMeshReader.h"
 #include "vtkHierarchicalCADSmoother.h"
@@ -63,14 +64,16 @@ options:
   -q, --quiet           print only errors and warnings
   -h, --help            this text
 
-exit codes: 0 success, 1 failure (nothing written), 2 bad command line
+exit codes: 0 success, 1 failure (nothing written), 2 bad command line,
+  3 written but inverted cells remain (a warning says how many)
 )";
 
 enum ExitCode
 {
   Success = 0,
   Failure = 1,
-  BadCommandLine = 2
+  BadCommandLine = 2,
+  StillInverted = 3
 };
 
 struct Options
@@ -578,17 +581,31 @@ bool WriteOutputs(const Options& o, vtkUnstructuredGrid* smoothed, vtkTable* his
   return true;
 }
 
-/// The closing line.
-void Report(const Options& o, vtkUnstructuredGrid* smoothed, vtkTable* history, double seconds)
+/// The closing line; inverted cells left are a warning (even with -q) and exit status 3.
+int Report(const Options& o,
+  vtkUnstructuredGrid* smoothed,
+  vtkTable* history,
+  double seconds,
+  const Statistics& before,
+  const Statistics& after)
 {
   vtkDataArray* converged = smoothed->GetFieldData()->GetArray("SmootherConverged");
   if (!o.Quiet)
   {
-    std::printf("sweeps: %lld, %s, %.2f s\n",
+    std::printf("sweeps: %lld, %s, %s, %.2f s\n",
       history ? static_cast<long long>(history->GetNumberOfRows()) - 1 : -1LL,
       converged && converged->GetComponent(0, 0) != 0 ? "converged" : "not converged",
+      after.Inverted == 0 ? "untangled" : "NOT untangled",
       seconds);
   }
+  if (after.Inverted > 0)
+  {
+    std::cerr << "hcsmooth: warning: " << after.Inverted
+              << " inverted cell(s) remain (the input had " << before.Inverted << "); " << o.Output
+              << " was written anyway\n";
+    return StillInverted;
+  }
+  return Success;
 }
 } // namespace
 
@@ -642,6 +659,5 @@ int main(int argc, char* argv[])
   {
     return Failure;
   }
-  Report(o, smoothed, history, seconds);
-  return Success;
+  return Report(o, smoothed, history, seconds, before, after);
 }

@@ -18,6 +18,7 @@
 #include "vtkDataSetAttributes.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkIdTypeArray.h"
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
@@ -524,9 +525,10 @@ bool vtkHierarchicalCADSmoother::RunSmoother(Work& work)
     vtkWarningMacro(
       "Smoothing " << result.Message << ": the output holds the nodes as far as they got.");
   }
-  else if (!result.Converged && this->MaximumSweeps > 0)
+  else if (!result.Untangled || (!result.Converged && this->MaximumSweeps > 0))
   {
-    vtkWarningMacro("Smoothing " << result.Message << ".");
+    // Inverted cells left always deserve a warning (ParaView's output window shows it).
+    vtkWarningMacro("Smoothing: " << result.Message << ".");
   }
   return true;
 }
@@ -575,13 +577,21 @@ void vtkHierarchicalCADSmoother::WriteStatus(const hcs::SmootherResult& result,
   converged->SetName("SmootherConverged");
   converged->InsertNextValue(result.Converged ? 1 : 0);
   output->GetFieldData()->AddArray(converged);
+  vtkNew<vtkIntArray> untangled;
+  untangled->SetName("SmootherUntangled");
+  untangled->InsertNextValue(result.Untangled ? 1 : 0);
+  output->GetFieldData()->AddArray(untangled);
+  vtkNew<vtkIdTypeArray> inverted;
+  inverted->SetName("SmootherInvertedCells");
+  inverted->InsertNextValue(static_cast<vtkIdType>(result.FinalInverted));
+  output->GetFieldData()->AddArray(inverted);
   vtkNew<vtkIntArray> sweeps;
   sweeps->SetName("SmootherSweeps");
   sweeps->InsertNextValue(result.History.empty() ? 0 : result.History.back().Sweep);
   output->GetFieldData()->AddArray(sweeps);
   vtkNew<vtkStringArray> message;
   message->SetName("SmootherMessage");
-  message->InsertNextValue(result.Converged ? "converged" : result.Message);
+  message->InsertNextValue(result.Message.empty() ? "converged, untangled" : result.Message);
   output->GetFieldData()->AddArray(message);
 }
 
@@ -616,7 +626,9 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
     "InvertedCount",
     "NodeVisits",
     "MovedNodes",
-    "Seconds" };
+    "Seconds",
+    "Untangled",
+    "RejectedSteps" };
   for (const char* name : columns)
   {
     vtkNew<vtkDoubleArray> column;
@@ -636,8 +648,10 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
       static_cast<double>(s.InvertedCount),
       static_cast<double>(s.NodeVisits),
       static_cast<double>(s.MovedNodes),
-      s.Seconds };
-    for (int k = 0; k < 10; ++k)
+      s.Seconds,
+      s.InvertedCount == 0 ? 1.0 : 0.0,
+      static_cast<double>(s.RejectedSteps) };
+    for (int k = 0; k < 12; ++k)
     {
       vtkDoubleArray::SafeDownCast(history->GetColumn(k))
         ->SetValue(static_cast<vtkIdType>(r), values[k]);

@@ -19,12 +19,13 @@
  * the statistics field data of vtkMeshDistortionQuality (the same code); point arrays
  * `Displacement` (smoothed minus input position, the active vectors) and `SmoothingStage` (the
  * stage that moved the node: 1 curves, 2 surfaces, 3 volume, 0 not moved); field data
- * `SmootherConverged`, `SmootherSweeps`, `SmootherMessage` and `CADFileName` (the model used).
- * A warning says so when smoothed cells have a NaN quality. The points are replaced by
- * double-precision points.
+ * `SmootherConverged`, `SmootherUntangled` (no cell left inverted; independent of converged),
+ * `SmootherInvertedCells`, `SmootherSweeps`, `SmootherMessage` and `CADFileName` (the model
+ * used). Inverted cells left raise a warning, and so do smoothed cells with a NaN quality. The
+ * points are replaced by double-precision points.
  * Output port 1: a vtkTable with the convergence history, one row per sweep (row 0 = the input):
  * Sweep, Objective, Delta, MaximumDisplacement, MinimumQuality, MeanQuality, InvertedCount,
- * NodeVisits, MovedNodes, Seconds. The input is never modified.
+ * NodeVisits, MovedNodes, Seconds, Untangled, RejectedSteps. The input is never modified.
  *
  * Validation before smoothing: the classification must match the CAD model (tags in range,
  * vertex nodes on their vertex, parameters evaluating to the node within 1e-6 of the model

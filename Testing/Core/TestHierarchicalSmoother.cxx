@@ -243,8 +243,12 @@ TEST(HierarchicalSmoother, ObjectiveNeverIncreasesForFixedDelta)
   options.Delta = 1e-3; // cells of volume 1/64 ~ 0.016: a strong regularisation
   options.MaximumSweeps = 30;
   const hcs::SmootherResult result = hcs::HierarchicalSmoother(&model, options).Run(mesh);
-  ASSERT_TRUE(result.Message.empty() || !result.Converged) << result.Message;
-  ASSERT_GE(result.History.size(), 3u);
+  // A strong fixed delta still untangles this mesh; the message is empty exactly when the run
+  // both converged and untangled.
+  ASSERT_GE(result.History.size(), 3u) << result.Message;
+  EXPECT_TRUE(result.Untangled) << result.Message;
+  EXPECT_EQ(CountInverted(mesh), 0);
+  EXPECT_EQ(result.Message.empty(), result.Converged && result.Untangled) << result.Message;
   for (std::size_t s = 1; s < result.History.size(); ++s)
   {
     EXPECT_EQ(result.History[s].Delta, 1e-3);
@@ -428,6 +432,122 @@ TEST(HierarchicalSmoother, InvalidInputsAreReportedWithoutTouchingTheMesh)
   mesh.CellTypes[0] = hcs::ElementType::Tetrahedron;
   result = hcs::HierarchicalSmoother(&model, hcs::SmootherOptions{}).Run(mesh);
   EXPECT_FALSE(result.Message.empty());
+}
+
+// The unit cube meshed with tetrahedra graded geometrically towards the origin: edge lengths
+// from about 4e-4 to 0.5 in every direction (cell volumes over ten orders of magnitude), every
+// node kept on its entity. Valid, but far from ideal.
+hcs::SmoothingMesh MakeGradedCubeMesh(int n, double ratio)
+{
+  hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(n, true);
+  auto grade = [ratio](double t) { return (std::pow(ratio, t) - 1.0) / (ratio - 1.0); };
+  for (long long k = 0; k < mesh.NumberOfNodes(); ++k)
+  {
+    const auto i = static_cast<std::size_t>(k);
+    for (int a = 0; a < 3; ++a)
+    {
+      mesh.Points[3 * i + a] = grade(mesh.Points[3 * i + a]);
+    }
+    // The unit cube's curves and faces are parameterized by the coordinates themselves.
+    const int parameters = mesh.NodeDimension[i] == 1 ? 1 : mesh.NodeDimension[i] == 2 ? 2 : 0;
+    for (int a = 0; a < parameters; ++a)
+    {
+      mesh.NodeParameters[2 * i + a] = grade(mesh.NodeParameters[2 * i + a]);
+    }
+  }
+  return mesh;
+}
+
+// A valid input must come back valid and no worse: no inverted cell and a minimum quality at
+// least the input's after every sweep.
+void ExpectValidAndNoWorse(const hcs::SmootherResult& result, const hcs::SmoothingMesh& mesh)
+{
+  ASSERT_GE(result.History.size(), 2u) << result.Message;
+  EXPECT_EQ(result.InitialInverted, 0);
+  EXPECT_EQ(CountInverted(mesh), 0);
+  EXPECT_TRUE(result.Untangled) << result.Message;
+  for (const hcs::SweepRecord& sweep : result.History)
+  {
+    EXPECT_EQ(sweep.InvertedCount, 0) << "sweep " << sweep.Sweep;
+    EXPECT_GE(sweep.MinimumQuality, result.History.front().MinimumQuality)
+      << "sweep " << sweep.Sweep;
+  }
+}
+
+TEST(HierarchicalSmoother, ValidGradedMeshStaysValidAndNoWorse)
+{
+  // The automatic delta must measure each cell against its own size: measured against the mean
+  // cell, the tiny cells near the origin look tangled, delta exceeds their determinant and their
+  // barrier is gone. The regularization alone (guard off) must keep them valid.
+  const AnalyticModel model = hcs_test::MakeUnitCubeModel();
+  for (const bool guard : { false, true })
+  {
+    hcs::SmoothingMesh mesh = MakeGradedCubeMesh(8, 1e4);
+    ExpectNodesOnTheirEntities(mesh, model);
+    ASSERT_EQ(CountInverted(mesh), 0);
+    hcs::SmootherOptions options;
+    options.MaximumSweeps = 40;
+    options.GuaranteeValidity = guard;
+    const hcs::SmootherResult result = hcs::HierarchicalSmoother(&model, options).Run(mesh);
+    SCOPED_TRACE(guard ? "guarded" : "unguarded");
+    ExpectValidAndNoWorse(result, mesh);
+    EXPECT_GT(result.History.back().MeanQuality, result.History.front().MeanQuality);
+    ExpectNodesOnTheirEntities(mesh, model);
+  }
+}
+
+TEST(HierarchicalSmoother, GuardKeepsAValidMeshValidWithoutABarrier)
+{
+  // A fixed delta far above the tiny cells' determinants removes their barrier: the objective
+  // alone then folds cells (checked, so the case stays hard). The validity guard must not let it.
+  const AnalyticModel model = hcs_test::MakeUnitCubeModel();
+  hcs::SmootherOptions options;
+  options.MaximumSweeps = 30;
+  options.Delta = 1e-4;
+  options.GuaranteeValidity = false;
+  hcs::SmoothingMesh unguarded = MakeGradedCubeMesh(8, 1e4);
+  const hcs::SmootherResult plain = hcs::HierarchicalSmoother(&model, options).Run(unguarded);
+  EXPECT_GT(CountInverted(unguarded), 0) << "the unguarded run no longer folds cells";
+  EXPECT_FALSE(plain.Untangled);
+  options.GuaranteeValidity = true;
+  hcs::SmoothingMesh mesh = MakeGradedCubeMesh(8, 1e4);
+  const hcs::SmootherResult result = hcs::HierarchicalSmoother(&model, options).Run(mesh);
+  ExpectValidAndNoWorse(result, mesh);
+  long long rejected = 0;
+  for (const hcs::SweepRecord& sweep : result.History)
+  {
+    rejected += sweep.RejectedSteps;
+  }
+  EXPECT_GT(rejected, 0);
+}
+
+TEST(HierarchicalSmoother, ConvergedButStillInvertedIsNotASuccess)
+{
+  // delta = 0: the objective is infinite on inverted cells, so nothing can untangle them and the
+  // nodes stop moving: converged, but not untangled, and the message must say so.
+  const AnalyticModel model = hcs_test::MakeUnitSquareModel();
+  hcs::SmoothingMesh mesh = hcs_test::MakeSquareQuadMesh(6);
+  hcs_test::RandomizeOnEntities(mesh, model, 1.0 / 6, 0.4, 0.0, 0.9, 5);
+  const long long tangled = CountInverted(mesh);
+  ASSERT_GT(tangled, 0);
+  hcs::SmootherOptions options;
+  options.Delta = 0.0;
+  const hcs::SmootherResult result = hcs::HierarchicalSmoother(&model, options).Run(mesh);
+  ASSERT_GE(result.History.size(), 2u) << result.Message;
+  EXPECT_EQ(result.InitialInverted, tangled);
+  EXPECT_EQ(result.FinalInverted, CountInverted(mesh));
+  EXPECT_GT(result.FinalInverted, 0);
+  EXPECT_LE(result.FinalInverted, result.InitialInverted);
+  EXPECT_FALSE(result.Untangled);
+  EXPECT_NE(result.Message.find("inverted"), std::string::npos) << result.Message;
+  // The automatic delta untangles the same input: Untangled follows the mesh, not the options.
+  hcs::SmoothingMesh again = hcs_test::MakeSquareQuadMesh(6);
+  hcs_test::RandomizeOnEntities(again, model, 1.0 / 6, 0.4, 0.0, 0.9, 5);
+  const hcs::SmootherResult automatic =
+    hcs::HierarchicalSmoother(&model, hcs::SmootherOptions{}).Run(again);
+  EXPECT_TRUE(automatic.Untangled) << automatic.Message;
+  EXPECT_EQ(CountInverted(again), 0);
+  EXPECT_EQ(automatic.FinalInverted, 0);
 }
 
 TEST(HierarchicalSmoother, ValidMeshIsAlreadyConverged)

@@ -1,6 +1,7 @@
 """The hcsmooth command line: a run on the Fig. 1 quads writes a .vtu and a history CSV, and the
 table it prints agrees with the arrays of the files it wrote (recomputed here with numpy); bad
-command lines exit 2, failures exit 1, with a message and no output file. Paths are checked
+command lines exit 2, failures exit 1, with a message and no output file; inverted cells left
+(--delta 0: "converged" but tangled) exit 3 with a warning, the output written. Paths are checked
 before any work (FIFOs, directories, unwritable outputs, outputs that are the input or each
 other) and a failed run leaves no file behind."""
 import csv
@@ -73,6 +74,21 @@ with open(history) as f:
 check(1 <= len(table) <= 31, "history rows: %d" % len(table))
 check(int(float(table[-1]["InvertedCount"])) == int(inverted.sum()),
       "last history row matches the output")
+check(inverted.sum() == 0 and ", untangled," in result.stdout.splitlines()[-1],
+      "untangled reported: %s" % result.stdout.splitlines()[-1:])
+
+# delta = 0 cannot untangle (infinite objective on inverted cells): the run stops moving, but
+# that is no success: exit 3, a warning naming the inverted cells, the output still written.
+tangled_output = os.path.join(out_dir, "cli_fig1_delta0.vtu")
+result = run(mesh, "--cad", step, "-o", tangled_output, "--delta", "0")
+reader.SetFileName(tangled_output)
+reader.Modified()
+reader.Update()
+left = int(vtk_to_numpy(reader.GetOutput().GetCellData().GetArray("Inverted")).sum())
+check(result.returncode == 3 and left > 0, "--delta 0 exits 3: %d, %d inverted" %
+      (result.returncode, left))
+check("%d inverted cell(s) remain" % left in result.stderr, "warning: %s" % result.stderr[-300:])
+check("NOT untangled" in result.stdout, "not untangled reported")
 
 # --dry-run prints the input table only and writes nothing.
 result = run(mesh, "--cad", step, "--dry-run")
@@ -118,7 +134,7 @@ gmsh.finalize()
 result = run(bad_mesh, "--cad", step, "-o", missing_output)
 check(result.returncode == 1 and "do not match" in result.stderr,
       "a wrong parameter fails: %d %s" % (result.returncode, result.stderr[-300:]))
-result = run(bad_mesh, "--cad", step, "-o", output, "--reproject", "--max-sweeps", "2")
+result = run(bad_mesh, "--cad", step, "-o", output, "--reproject")
 check(result.returncode == 0 and "recomputed by projection" in result.stderr,
       "--reproject repairs it: %d %s" % (result.returncode, result.stderr[-300:]))
 

@@ -679,7 +679,7 @@ inline std::vector<std::string> OutputContractViolations(vtkUnstructuredGrid* in
   }
   // Field data.
   vtkFieldData* field = output->GetFieldData();
-  for (const char* name : { "SmootherConverged", "SmootherSweeps" })
+  for (const char* name : { "SmootherConverged", "SmootherSweeps", "SmootherUntangled" })
   {
     vtkAbstractArray* array = field->GetAbstractArray(name);
     if (!array || array->GetDataType() != VTK_INT || array->GetNumberOfTuples() != 1)
@@ -729,7 +729,9 @@ inline std::vector<std::string> OutputContractViolations(vtkUnstructuredGrid* in
          "InvertedCount",
          "NodeVisits",
          "MovedNodes",
-         "Seconds" })
+         "Seconds",
+         "Untangled",
+         "RejectedSteps" })
   {
     if (!history || !history->GetColumnByName(name))
     {
@@ -767,6 +769,23 @@ inline std::vector<std::string> OutputContractViolations(vtkUnstructuredGrid* in
   {
     fail("SmootherConverged = 0 after " + std::to_string(sweeps) + " of " +
          std::to_string(run.MaximumSweeps) + " sweeps");
+  }
+  // Untangled is reported separately from converged and agrees with the Inverted cell array
+  // (an independent count: the quality filter's, not the smoother's).
+  const long long untangled = FieldInteger(output, "SmootherUntangled");
+  if (untangled != (summary.Inverted == 0 ? 1 : 0))
+  {
+    fail("SmootherUntangled = " + std::to_string(untangled) + " with " +
+         std::to_string(summary.Inverted) + " cells flagged Inverted");
+  }
+  if (FieldInteger(output, "SmootherInvertedCells") != summary.Inverted)
+  {
+    fail("SmootherInvertedCells differs from the Inverted cell array");
+  }
+  const std::string status = FieldString(output, "SmootherMessage");
+  if ((untangled == 1 && converged == 1) != (status == "converged, untangled"))
+  {
+    fail("SmootherMessage '" + status + "' does not match converged/untangled");
   }
   const std::vector<double> seconds = HistoryColumn(history, "Seconds");
   if (!std::is_sorted(seconds.begin(), seconds.end()))
