@@ -56,9 +56,11 @@ std::vector<double> RawIdealNodes(ElementType type)
     case ElementType::Hexahedron:
       return { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1, 1, 1, 0, 1, 1 };
     case ElementType::Wedge:
-      // VTK's wedge: the right-hand normal of (0, 1, 2) points AWAY from (3, 4, 5). All nine
-      // edges have length 1.
-      return { 0, 0, 0, 1, 0, 0, 0.5, 0.5 * s3, 0, 0, 0, -1, 1, 0, -1, 0.5, 0.5 * s3, -1 };
+      // VTK's wedge as vtkWedge's parametric coordinates, gmsh's prism and Verdict's positive
+      // volume have it: the right-hand normal of (0, 1, 2) points TOWARDS (3, 4, 5). (vtkWedge's
+      // class comment says "away"; its parametric coordinates and Verdict disagree with it, and
+      // every gmsh prism would read as inverted.) All nine edges have length 1.
+      return { 0, 0, 0, 1, 0, 0, 0.5, 0.5 * s3, 0, 0, 0, 1, 1, 0, 1, 0.5, 0.5 * s3, 1 };
     case ElementType::Pyramid:
       // VTK's pyramid: the normal of the base (0, 1, 2, 3) points towards the apex. All eight
       // edges have length 1: apex height 1/sqrt(2) above the base centre.

@@ -14,9 +14,9 @@
 //   (unit simplex / unit square / unit cube; VTK's wedge and degenerate-hexahedron pyramid).
 // - The ideal element is the regular element of the type (equilateral triangle, square,
 //   regular tetrahedron, cube, prism with all nine edges equal, pyramid with all eight edges
-//   equal) laid out in VTK's node order, so that an element in VTK's canonical orientation has
-//   det S > 0 (for VTK's wedge this means det D(phi_I) < 0 in master coordinates; the sign
-//   cancels in S).
+//   equal) laid out in VTK's node order, so that an element in VTK's canonical orientation (the
+//   one of its parametric coordinates, of Verdict's positive volume and of gmsh's elements) has
+//   det S > 0.
 // - The ideal element is scaled to UNIT MEASURE (area 1 or volume 1), and the weights are
 //   W_q = w_q |det D(phi_I)(xi_q)| normalised so that sum_q W_q = 1 exactly. Hence integrals
 //   over the ideal element are plain weighted sums, ||1||_e = 1, and det S at a point equals

@@ -30,11 +30,32 @@ double MinimumDeterminant(const hcs::SmoothingMesh& mesh,
   return hcs::ElementMinimumDeterminant(ref, X.data());
 }
 
+// VTK's orientation, computed here independently of the core: a wedge is positive when
+// (3, 4, 5) lies on the side the right-hand normal of (0, 1, 2) points to, a pyramid when the apex
+// lies on the side of the normal of its base (0, 1, 2, 3) (Verdict's positive volumes; the
+// triple product of the first corner's edges suffices for the near-regular cells built here).
+double VTKOrientation(const hcs::SmoothingMesh& mesh,
+  hcs::ElementType type,
+  const std::vector<long long>& nodes)
+{
+  auto P = [&](int a) { return mesh.Points.data() + 3 * nodes[static_cast<std::size_t>(a)]; };
+  auto edge = [&](int a, int b) {
+    return hcs_test::Vec3{ P(b)[0] - P(a)[0], P(b)[1] - P(a)[1], P(b)[2] - P(a)[2] };
+  };
+  const bool wedge = type == hcs::ElementType::Wedge;
+  const hcs_test::Vec3 u = edge(0, 1);
+  const hcs_test::Vec3 v = edge(0, wedge ? 2 : 3);
+  const hcs_test::Vec3 w = edge(0, wedge ? 3 : 4);
+  return (u[1] * v[2] - u[2] * v[1]) * w[0] + (u[2] * v[0] - u[0] * v[2]) * w[1] +
+         (u[0] * v[1] - u[1] * v[0]) * w[2];
+}
+
 void AddCell(hcs::SmoothingMesh& mesh, hcs::ElementType type, std::vector<long long> nodes)
 {
-  // Orientation by construction would need VTK's face conventions spelled out for each type;
-  // instead the cell is flipped (base order reversed) if it comes out negative.
-  if (MinimumDeterminant(mesh, type, nodes.data()) <= 0.0)
+  // Orientation by construction would need VTK's face conventions spelled out for each way a
+  // hexahedron is split; instead the cell is flipped (base order reversed) if VTK would call it
+  // negative. The core must then see every cell valid (checked by the test).
+  if (type != hcs::ElementType::Hexahedron && VTKOrientation(mesh, type, nodes) <= 0.0)
   {
     if (type == hcs::ElementType::Wedge)
     {
@@ -135,6 +156,7 @@ TEST(HierarchicalSmoother, TangledMixedHexWedgePyramidMeshIsUntangled)
   std::array<long long, 6> counts;
   hcs::SmoothingMesh mesh = MakeMixedCubeMesh(n, counts);
   ASSERT_TRUE(hcs::ValidateSmoothingMesh(mesh).empty()) << hcs::ValidateSmoothingMesh(mesh);
+  // Built in VTK's orientation: the core must agree that every cell is valid.
   EXPECT_EQ(CountInverted(mesh), 0) << "the untangled construction must be valid";
   EXPECT_GT(counts[static_cast<int>(hcs::ElementType::Wedge)], 10);
   EXPECT_GT(counts[static_cast<int>(hcs::ElementType::Pyramid)], 10);

@@ -208,12 +208,12 @@ TEST(LagrangeElement, CurvedElementsHaveTheirKnownDeterminantAndMeasure)
       { return Eigen::Vector3d(x[0], x[1], x[2] + c * x[2] * x[0] * x[0] * x[1] * x[1]); },
       [=](const double* x) { return 1 + c * x[0] * x[0] * x[1] * x[1]; },
       1 + c / 9 },
-    // x = (s, r, t + c t^2 r): det = -(1 + 2 c t r), volume 1/2 + c/6 (VTK's positive wedge
-    // has det D(phi) < 0 in master coordinates: its ideal is the mirror image of the master).
+    // x = (r, s, t + c t^2 r): det = 1 + 2 c t r, volume 1/2 + c/6 (VTK's positive wedge is
+    // its master element: (3, 4, 5) on the side the normal of (0, 1, 2) points to).
     { ElementType::Wedge,
       2,
-      [=](const double* x) { return Eigen::Vector3d(x[1], x[0], x[2] + c * x[2] * x[2] * x[0]); },
-      [=](const double* x) { return -(1 + 2 * c * x[2] * x[0]); },
+      [=](const double* x) { return Eigen::Vector3d(x[0], x[1], x[2] + c * x[2] * x[2] * x[0]); },
+      [=](const double* x) { return 1 + 2 * c * x[2] * x[0]; },
       0.5 + c / 6 },
   };
   for (const CurvedCase& test : cases)

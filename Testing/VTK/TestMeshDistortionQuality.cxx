@@ -492,6 +492,52 @@ TEST(MeshDistortionQuality, HexahedronCornersMatchVerdict)
   }
 }
 
+// Orientation of wedges and pyramids is VTK's: Verdict's volume is positive exactly for the cells
+// the filter calls valid. The cells of vtkWedge's and vtkPyramid's parametric coordinates (also
+// gmsh's reference prism and pyramid) are valid, their mirror images inverted; so are random
+// valid cells and their mirror images.
+TEST(MeshDistortionQuality, WedgeAndPyramidOrientationIsVerdicts)
+{
+  std::vector<Cell> cells;
+  cells.push_back({ VTK_WEDGE, { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1 } });
+  cells.push_back({ VTK_WEDGE, { 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 1, 1, 1, 0, 1 } });
+  cells.push_back({ VTK_PYRAMID, { 0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5, 0.5, 1 } });
+  cells.push_back({ VTK_PYRAMID, { 0, 0, 0, 0, 1, 0, 1, 1, 0, 1, 0, 0, 0.5, 0.5, 1 } });
+  std::mt19937 rng(111);
+  for (ElementType type : { ElementType::Wedge, ElementType::Pyramid })
+  {
+    for (int e = 0; e < 200; ++e)
+    {
+      // Valid ones, and mirror images of valid ones (inverted everywhere: a partly inverted
+      // cell may still have a positive Verdict volume).
+      std::vector<double> X =
+        hcs::testing::RandomElement(ReferenceElement::Get(type), false, rng, 0.2);
+      for (std::size_t k = 0; e % 2 == 1 && k < X.size(); k += 3)
+      {
+        X[k] = -X[k];
+      }
+      cells.push_back({ hcs::VTKCellTypeFromElementType(type), X });
+    }
+  }
+  auto grid = MakeGrid(cells);
+  const FilterResult result = RunFilter(grid);
+  const std::vector<double> inverted = CellValues(result.Mesh, "Inverted");
+  const std::vector<double> wedgeVolume =
+    VerdictQuality(grid, [](vtkMeshQuality* m) { m->SetWedgeQualityMeasureToVolume(); });
+  const std::vector<double> pyramidVolume =
+    VerdictQuality(grid, [](vtkMeshQuality* m) { m->SetPyramidQualityMeasureToVolume(); });
+  ASSERT_EQ(inverted.size(), cells.size());
+  EXPECT_EQ(inverted[0], 0.0) << "vtkWedge's parametric wedge";
+  EXPECT_EQ(inverted[1], 1.0) << "its mirror image";
+  EXPECT_EQ(inverted[2], 0.0) << "vtkPyramid's parametric pyramid";
+  EXPECT_EQ(inverted[3], 1.0) << "its mirror image";
+  for (std::size_t c = 0; c < cells.size(); ++c)
+  {
+    const double volume = cells[c].VTKType == VTK_WEDGE ? wedgeVolume[c] : pyramidVolume[c];
+    EXPECT_EQ(volume > 0.0, inverted[c] == 0.0) << "cell " << c << " Verdict volume " << volume;
+  }
+}
+
 // (d) A regular element of each type at a random position, rotation and scale has Quality 1,
 // Distortion 1 and MinimumScaledJacobian 1.
 TEST(MeshDistortionQuality, RegularElementsHaveQualityOne)
