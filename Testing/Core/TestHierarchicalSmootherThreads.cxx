@@ -1,14 +1,26 @@
 // The parallel sweep: nodes of one colour share no cell, and the colours are visited in the same
 // order whatever the thread count, so 1, 2 and 3 threads must give bit-identical nodes and
 // history; with a model that cannot be cloned the curve and surface stages run serially and the
-// result is still the same.
+// result is still the same. The smoother caps its thread count at the cores, so on a small machine
+// "3 threads" may run on 2: the colouring itself is therefore also tested in an explicit arena of
+// 3 threads (with TBB allowed 3), where the visits of a colour really run at the same time.
 #include "TestHierarchicalSmootherGeometry.h"
 
 #include "hcsHierarchicalSmoother.h"
+#include "hcsNodeColouring.h"
+#include "hcsParallel.h"
 
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstring>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
 
 namespace
 {
@@ -72,4 +84,83 @@ TEST(HierarchicalSmootherThreads, ResultDoesNotDependOnTheThreadCount)
     const hcs::SmootherResult fallbackResult = RunWith(model, fallback, 2);
     ExpectIdentical(serial, serialResult, fallback, fallbackResult);
   }
+}
+
+TEST(HierarchicalSmootherThreads, ColoursAreIndependentUnderRealConcurrency)
+{
+  // Every node of the cube mesh, coloured; then each colour is "visited" in an arena of three
+  // threads. A visit takes every cell around its node (an atomic flag per cell) for a while: if
+  // two visits of one colour shared a cell, one would find it taken. Visits wait (a bounded
+  // spin) until three threads are inside the colour, so the overlap really happens.
+  const tbb::global_control allow(tbb::global_control::max_allowed_parallelism, 4);
+  const hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(6, true);
+  const hcs::SmoothingTopology topology = hcs::SmoothingTopology::Build(mesh);
+  std::vector<long long> nodes(static_cast<std::size_t>(mesh.NumberOfNodes()));
+  for (std::size_t n = 0; n < nodes.size(); ++n)
+  {
+    nodes[n] = static_cast<long long>(n);
+  }
+  const std::vector<std::vector<long long>> colours =
+    hcs::ColourIndependentNodes(mesh, topology, nodes);
+  std::size_t coloured = 0;
+  for (const auto& colour : colours)
+  {
+    coloured += colour.size();
+  }
+  ASSERT_EQ(coloured, nodes.size());
+
+  const auto cells = static_cast<std::size_t>(mesh.NumberOfCells());
+  std::unique_ptr<std::atomic<int>[]> taken(new std::atomic<int>[cells]);
+  for (std::size_t c = 0; c < cells; ++c)
+  {
+    taken[c] = 0;
+  }
+  std::atomic<int> conflicts{ 0 };
+  std::atomic<int> inside{ 0 };
+  std::atomic<int> mostInside{ 0 };
+  std::set<std::thread::id> threadsSeen;
+  std::mutex seenMutex;
+  hcs::ThreadArena arena(3);
+  ASSERT_EQ(arena.Threads(), 3);
+  for (const auto& colour : colours)
+  {
+    arena.ParallelFor(static_cast<std::ptrdiff_t>(colour.size()),
+      1,
+      [&](std::ptrdiff_t begin, std::ptrdiff_t end, int)
+      {
+        const int now = ++inside;
+        int most = mostInside.load();
+        while (now > most && !mostInside.compare_exchange_weak(most, now))
+        {
+        }
+        {
+          const std::lock_guard<std::mutex> lock(seenMutex);
+          threadsSeen.insert(std::this_thread::get_id());
+        }
+        const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(20);
+        while (inside.load() < 3 && std::chrono::steady_clock::now() < until)
+        {
+          std::this_thread::yield();
+        }
+        for (std::ptrdiff_t v = begin; v < end; ++v)
+        {
+          const auto n = static_cast<std::size_t>(colour[static_cast<std::size_t>(v)]);
+          for (long long k = topology.NodeCellOffsets[n]; k < topology.NodeCellOffsets[n + 1]; ++k)
+          {
+            const auto c =
+              static_cast<std::size_t>(topology.NodeCells[static_cast<std::size_t>(k)]);
+            conflicts += taken[c].exchange(1) != 0 ? 1 : 0;
+          }
+          std::this_thread::sleep_for(std::chrono::microseconds(50));
+          for (long long k = topology.NodeCellOffsets[n]; k < topology.NodeCellOffsets[n + 1]; ++k)
+          {
+            taken[static_cast<std::size_t>(topology.NodeCells[static_cast<std::size_t>(k)])] = 0;
+          }
+        }
+        --inside;
+      });
+  }
+  EXPECT_EQ(conflicts.load(), 0) << "two visits of one colour shared a cell";
+  EXPECT_EQ(threadsSeen.size(), 3u) << "the arena did not run three threads";
+  EXPECT_GE(mostInside.load(), 3) << "no three visits ever ran at the same time";
 }

@@ -45,6 +45,7 @@ TEST(SmootherToyBlock, LinearHexMeshUntangledOnItsCurvedFaces)
   EXPECT_EQ(CountInvertedByCornerJacobians(hierarchical.Grid), 0);
   EXPECT_GT(hierarchicalQuality.Minimum, inputQuality.Minimum);
   EXPECT_GT(hierarchicalQuality.Mean, inputQuality.Mean);
+  EXPECT_LT(hierarchicalQuality.StandardDeviation, inputQuality.StandardDeviation);
   EXPECT_GT(hierarchicalQuality.Minimum, fixedQuality.Minimum);
   EXPECT_GT(hierarchicalQuality.Mean, fixedQuality.Mean);
 
