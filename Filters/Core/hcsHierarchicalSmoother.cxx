@@ -105,6 +105,47 @@ std::string CheckTags(const SmoothingMesh& mesh,
   return {};
 }
 
+// The first curve node whose stored t is outside its (non-periodic) edge range, or surface node
+// whose (u, v) is outside its face's UV box widened by its size: the solvers could not take a
+// single step from there, so the node would stay frozen without a word. An error instead.
+std::string CheckParameterRanges(const SmoothingMesh& mesh,
+  const GeometryModel& geometry,
+  const StageNodes& nodes)
+{
+  auto outside = [](const ParameterRange& range, double t, double widen)
+  {
+    const double margin = widen * (range.Max - range.Min);
+    return !std::isfinite(t) ||
+           (!range.Periodic && (t < range.Min - margin || t > range.Max + margin));
+  };
+  for (int dimension : { 1, 2 })
+  {
+    for (const long long n : dimension == 1 ? nodes.Curve : nodes.Surface)
+    {
+      const auto i = static_cast<std::size_t>(n);
+      if (mesh.NodeDimension[i] != dimension)
+      {
+        continue; // a 2D mesh's interior node (dimension 2) in the curve list cannot happen
+      }
+      const int tag = mesh.NodeTag[i];
+      const double* q = mesh.NodeParameters.data() + 2 * n;
+      const bool bad = dimension == 1 ? outside(geometry.CurveRange(tag), q[0], 0.0)
+                                      : outside(geometry.SurfaceURange(tag), q[0], 1.0) ||
+                                          outside(geometry.SurfaceVRange(tag), q[1], 1.0);
+      if (bad)
+      {
+        std::ostringstream message;
+        message << (dimension == 1 ? "curve" : "surface") << " node " << n << " has parameters ("
+                << q[0] << (dimension == 1 ? "" : ", " + std::to_string(q[1]))
+                << ") outside the range of its CAD entity " << tag
+                << " (recompute them by projection: ReprojectInvalidParameters / --reproject)";
+        return message.str();
+      }
+    }
+  }
+  return {};
+}
+
 std::string CheckGeometry(const SmoothingMesh& mesh,
   const GeometryModel* geometry,
   const StageNodes& nodes)
@@ -116,8 +157,11 @@ std::string CheckGeometry(const SmoothingMesh& mesh,
              : std::string();
   }
   std::string message = CheckTags(mesh, nodes.Curve, 1, geometry->NumberOfEntities(1));
-  return message.empty() ? CheckTags(mesh, nodes.Surface, 2, geometry->NumberOfEntities(2))
-                         : message;
+  if (message.empty())
+  {
+    message = CheckTags(mesh, nodes.Surface, 2, geometry->NumberOfEntities(2));
+  }
+  return message.empty() ? CheckParameterRanges(mesh, *geometry, nodes) : message;
 }
 
 // Parameter ranges of every curve and face, looked up once (index = tag; entry 0 unused).

@@ -422,6 +422,23 @@ TEST(HierarchicalSmoother, InvalidInputsAreReportedWithoutTouchingTheMesh)
   result = hcs::HierarchicalSmoother(&model, hcs::SmootherOptions{}).Run(mesh);
   EXPECT_NE(result.Message.find("99"), std::string::npos) << result.Message;
   EXPECT_EQ(mesh.Points, input.Points);
+  // A curve node whose parameter lies outside its edge's range: no step could start there, so
+  // it must be an error, not a node left frozen without a word.
+  mesh = input;
+  long long curveNode = -1;
+  for (long long k = 0; k < mesh.NumberOfNodes() && curveNode < 0; ++k)
+  {
+    curveNode = mesh.NodeDimension[static_cast<std::size_t>(k)] == 1 ? k : -1;
+  }
+  ASSERT_GE(curveNode, 0);
+  mesh.NodeParameters[2 * static_cast<std::size_t>(curveNode)] = 1.5;
+  const hcs::SmoothingMesh outOfRange = mesh;
+  result = hcs::HierarchicalSmoother(&model, hcs::SmootherOptions{}).Run(mesh);
+  EXPECT_NE(result.Message.find("outside the range"), std::string::npos) << result.Message;
+  EXPECT_NE(result.Message.find("node " + std::to_string(curveNode)), std::string::npos)
+    << result.Message;
+  EXPECT_TRUE(result.History.empty());
+  EXPECT_EQ(mesh.Points, outOfRange.Points);
   // Broken connectivity.
   mesh = input;
   mesh.CellConnectivity[5] = 1000;
