@@ -9,6 +9,7 @@
 // non-zero code on any failure, so that scripts can rely on it (3: written, but inverted cells
 // remain).
 #include "hcsFileChecks.h"
+#include "hcsVtuPreCheck.h"
 #include "vtkGmshCADMeshReader.h"
 #include "vtkHierarchicalCADSmoother.h"
 #include "vtkMeshDistortionQuality.h"
@@ -35,6 +36,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <new>
 #include <string>
 
 namespace
@@ -400,6 +402,14 @@ vtkSmartPointer<vtkUnstructuredGrid> ReadMesh(const Options& o)
   }
   else
   {
+    // VTK's XML reader crashes on some malformed headers: checked first.
+    const std::string problem = hcs::PreCheckVtu(o.Input);
+    if (!problem.empty())
+    {
+      std::cerr << "hcsmooth: error: " << o.Input << " " << problem << "\n";
+      std::cerr << "hcsmooth: could not read a mesh from " << o.Input << "\n";
+      return nullptr;
+    }
     vtkNew<vtkXMLUnstructuredGridReader> reader;
     messages->Watch(reader);
     reader->SetFileName(o.Input.c_str());
@@ -607,15 +617,10 @@ int Report(const Options& o,
   }
   return Success;
 }
-} // namespace
 
-int main(int argc, char* argv[])
+/// Everything after the command line.
+int Run(const Options& o)
 {
-  Options o;
-  if (const int code = ParseArguments(argc, argv, o); code >= 0)
-  {
-    return code;
-  }
   if (const int code = CheckOptions(o); code >= 0)
   {
     return code;
@@ -660,4 +665,30 @@ int main(int argc, char* argv[])
     return Failure;
   }
   return Report(o, smoothed, history, seconds, before, after);
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  Options o;
+  if (const int code = ParseArguments(argc, argv, o); code >= 0)
+  {
+    return code;
+  }
+  // A corrupt file can make a reader ask for more memory than there is (a count of 1e11): that
+  // is a failure with a message, not an abort. Outputs are renamed into place only once both are
+  // complete, so no output is clobbered.
+  try
+  {
+    return Run(o);
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::cerr << "hcsmooth: error: out of memory (a corrupt input with absurd sizes?)\n";
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "hcsmooth: error: " << e.what() << "\n";
+  }
+  return Failure;
 }

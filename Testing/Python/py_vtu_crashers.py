@@ -1,0 +1,51 @@
+"""The .vtu inputs of Testing/Data/vtu_crashers (found by Testing/Fuzz) kill VTK 9.2's own
+vtkXMLUnstructuredGridReader (checked here, each in a child process: a signal), and hcsmooth
+refuses each with exit code 1 and an error message instead (hcsVtuPreCheck, the out-of-memory
+handler). The CAD file is a valid one: only the mesh is bad."""
+import os
+import resource
+import subprocess
+import sys
+
+data = os.environ["HCS_DATA_DIR"]
+binary = os.path.join(os.environ["HCS_BINARY_DIR"], "bin", "hcsmooth")
+out_dir = os.environ["HCS_TEST_OUTPUT_DIR"]
+crashers = os.path.join(data, "..", "Testing", "Data", "vtu_crashers")
+cad = os.path.join(data, "tiny_box.step")
+READ_WITH_VTK = ("import sys\n"
+                 "from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader\n"
+                 "r = vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.Update()\n")
+
+
+def limit_memory():
+    # What the fuzzer gives each child: a count of 1e11 must fail to allocate, not swap.
+    resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
+
+
+failures = 0
+files = sorted(f for f in os.listdir(crashers) if f.endswith(".vtu"))
+if not files:
+    print("FAILED: no regression inputs in", crashers)
+    sys.exit(1)
+for name in files:
+    path = os.path.join(crashers, name)
+    vtk = subprocess.run(["/usr/bin/python3", "-c", READ_WITH_VTK, path], capture_output=True,
+                         timeout=300, preexec_fn=limit_memory)
+    if vtk.returncode >= 0:
+        failures += 1
+        print("FAILED: %s does not crash VTK's reader (exit %d): not a regression input"
+              % (name, vtk.returncode))
+    output = os.path.join(out_dir, "vtu_crasher_out.vtu")
+    result = subprocess.run([binary, path, "--cad", cad, "-o", output], capture_output=True,
+                            text=True, timeout=300, preexec_fn=limit_memory)
+    errors = [line for line in result.stderr.splitlines() if line.startswith("hcsmooth: error:")]
+    if result.returncode != 1 or not errors or os.path.exists(output):
+        failures += 1
+        print("FAILED: %s: hcsmooth exit %d, stderr %r" % (name, result.returncode,
+                                                           result.stderr[-300:]))
+    else:
+        print("%-45s VTK alone: signal %d; hcsmooth: %s" % (name, -vtk.returncode, errors[0]))
+
+if failures:
+    sys.exit(1)
+print("vtu regression set: every input refused with a message")
