@@ -54,6 +54,10 @@ options:
   --force               allow OUTPUT to be the INPUT file (it is replaced)
   --tolerance X         stop when max displacement / local size < X (default 1e-2)
   --max-sweeps N        at most N sweeps (default 100)
+  --active-set X        revisit only nodes whose neighbourhood moved more than X * tolerance
+                        (default 0: every node in every sweep; 1 saves visits; the last sweep is full)
+  --exponent P          power of the element objective, |distortion - 1|^P / P, in [2, 64]
+                        (default 2, the paper's; higher: better minimum, slightly lower mean)
   --delta X             fixed regularization delta (default: automatic)
   --fixed-boundary      smooth interior nodes only (curves and surfaces fixed)
   --no-curves           do not move curve nodes
@@ -84,6 +88,8 @@ struct Options
   double Tolerance = 1e-2;
   double Delta = -1.0;
   int MaximumSweeps = 100;
+  double ActiveSet = 0.0;
+  double Exponent = 2.0;
   int Threads = 0;
   bool Curves = true, Surfaces = true, Volume = true, Reproject = false;
   bool DryRun = false, Quiet = false, Force = false;
@@ -245,6 +251,24 @@ int ParseArguments(int argc, char* argv[], Options& o)
       o.Tolerance = number("--tolerance");
     else if (arg == "--max-sweeps")
       o.MaximumSweeps = integer("--max-sweeps");
+    else if (arg == "--active-set")
+    {
+      o.ActiveSet = number("--active-set");
+      if (o.ActiveSet < 0 || o.ActiveSet > 1)
+      {
+        std::cerr << "hcsmooth: --active-set must be in [0, 1]\n";
+        return BadCommandLine;
+      }
+    }
+    else if (arg == "--exponent")
+    {
+      o.Exponent = number("--exponent");
+      if (o.Exponent < 2 || o.Exponent > 64)
+      {
+        std::cerr << "hcsmooth: --exponent must be in [2, 64]\n";
+        return BadCommandLine;
+      }
+    }
     else if (arg == "--threads")
       o.Threads = integer("--threads");
     else if (arg == "--delta")
@@ -505,6 +529,8 @@ bool Smooth(const Options& o,
   smoother->SetCADFileName(o.CAD.c_str());
   smoother->SetTolerance(o.Tolerance);
   smoother->SetMaximumSweeps(o.MaximumSweeps);
+  smoother->SetActiveSetFraction(o.ActiveSet);
+  smoother->SetDistortionExponent(o.Exponent);
   smoother->SetAutomaticDelta(o.Delta < 0);
   if (o.Delta >= 0)
   {

@@ -36,6 +36,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -502,6 +503,8 @@ bool vtkHierarchicalCADSmoother::RunSmoother(Work& work)
   hcs::SmootherOptions options;
   options.Tolerance = this->Tolerance;
   options.MaximumSweeps = this->MaximumSweeps;
+  options.ActiveSetFraction = this->ActiveSetFraction;
+  options.DistortionExponent = this->DistortionExponent;
   options.Delta = this->AutomaticDelta ? -1.0 : this->Delta;
   options.SmoothCurves = this->SmoothCurves;
   options.SmoothSurfaces = this->SmoothSurfaces;
@@ -628,7 +631,12 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
     "MovedNodes",
     "Seconds",
     "Untangled",
-    "RejectedSteps" };
+    "RejectedSteps",
+    "FullSweep",
+    "CurveSeconds",
+    "SurfaceSeconds",
+    "VolumeSeconds",
+    "EvaluationSeconds" };
   for (const char* name : columns)
   {
     vtkNew<vtkDoubleArray> column;
@@ -650,8 +658,13 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
       static_cast<double>(s.MovedNodes),
       s.Seconds,
       s.InvertedCount == 0 ? 1.0 : 0.0,
-      static_cast<double>(s.RejectedSteps) };
-    for (int k = 0; k < 12; ++k)
+      static_cast<double>(s.RejectedSteps),
+      s.FullSweep ? 1.0 : 0.0,
+      s.CurveSeconds,
+      s.SurfaceSeconds,
+      s.VolumeSeconds,
+      s.EvaluationSeconds };
+    for (std::size_t k = 0; k < std::size(values); ++k)
     {
       vtkDoubleArray::SafeDownCast(history->GetColumn(k))
         ->SetValue(static_cast<vtkIdType>(r), values[k]);
@@ -760,6 +773,8 @@ void vtkHierarchicalCADSmoother::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CADFileName: " << (this->CADFileName ? this->CADFileName : "(none)") << "\n";
   os << indent << "Tolerance: " << this->Tolerance << "\n";
   os << indent << "MaximumSweeps: " << this->MaximumSweeps << "\n";
+  os << indent << "ActiveSetFraction: " << this->ActiveSetFraction << "\n";
+  os << indent << "DistortionExponent: " << this->DistortionExponent << "\n";
   os << indent << "AutomaticDelta: " << this->AutomaticDelta << "\n";
   os << indent << "Delta: " << this->Delta << "\n";
   os << indent << "SmoothCurves: " << this->SmoothCurves << "\n";

@@ -25,7 +25,9 @@
  * points are replaced by double-precision points.
  * Output port 1: a vtkTable with the convergence history, one row per sweep (row 0 = the input):
  * Sweep, Objective, Delta, MaximumDisplacement, MinimumQuality, MeanQuality, InvertedCount,
- * NodeVisits, MovedNodes, Seconds, Untangled, RejectedSteps. The input is never modified.
+ * NodeVisits, MovedNodes, Seconds, Untangled, RejectedSteps, FullSweep (1: every node visited,
+ * 0: an active-set sweep) and the wall seconds of the stages, CurveSeconds, SurfaceSeconds,
+ * VolumeSeconds, EvaluationSeconds. The input is never modified.
  *
  * Validation before smoothing: the classification must match the CAD model (tags in range,
  * vertex nodes on their vertex, parameters evaluating to the node within 1e-6 of the model
@@ -86,6 +88,24 @@ public:
   /// Upper bound on the number of sweeps (Algorithm 1 iterations). Default 100.
   vtkSetClampMacro(MaximumSweeps, int, 0, 1000000);
   vtkGetMacro(MaximumSweeps, int);
+  ///@}
+
+  ///@{
+  /// Active set: after the first sweep, a node is visited only when a node sharing a cell with
+  /// it moved by more than ActiveSetFraction x Tolerance (relative to its local size) since its
+  /// last visit. The stopping rule is unchanged (the last sweep visits every node). 0 (default)
+  /// visits every node in every sweep, as the paper's Algorithm 1; 1 saves 10 to 45 % of the
+  /// visits at a quality within 0.002 (Documentation/performance.md).
+  vtkSetClampMacro(ActiveSetFraction, double, 0.0, 1.0);
+  vtkGetMacro(ActiveSetFraction, double);
+  ///@}
+
+  ///@{
+  /// The power p of the element objective, 1/p sum_q W_q |eta_q - 1|^p, in [2, 64]. 2 (default)
+  /// is the paper's Eq. 5 (the sum of squares); a higher p weights the worst elements more,
+  /// raising the minimum quality at some cost in the mean.
+  vtkSetClampMacro(DistortionExponent, double, 2.0, 64.0);
+  vtkGetMacro(DistortionExponent, double);
   ///@}
 
   ///@{
@@ -181,6 +201,8 @@ protected:
   char* CADFileName = nullptr;
   double Tolerance = 1e-2;
   int MaximumSweeps = 100;
+  double ActiveSetFraction = 0.0;
+  double DistortionExponent = 2.0;
   bool AutomaticDelta = true;
   double Delta = 1e-3;
   bool SmoothCurves = true;

@@ -10,7 +10,10 @@ meshes and prints their figures and our time ratios. The last table names every 
 performance issue with the measured figure. A benchmark: it prints, it never fails on a number.
 
     Scripts/benchmark [--propeller-1m] [--peers] [--cases gear,bracket,...] [--threads 1,2]
-                      [--repeat N] [--objective-options] [--keep DIR]
+                      [--repeat N] [--variants NAME=FLAGS;...] [--plot] [--keep DIR]
+    variants: each case once per set of hcsmooth flags (at the largest thread count), side by
+    side with ratios to the first, e.g. --variants "paper=--active-set 0;default=;p6=--exponent 6"
+    plot: Documentation/pictures/sweeps_<case>.png of the variants' histories (plot_history.py)
     peers: MSQ_DRIVER=/path/msq_driver UNTANGLE3D=/path/untangle3d Scripts/benchmark --peers
 """
 import argparse
@@ -45,14 +48,16 @@ DEFAULT_CASES = ["gear", "bracket", "propeller", "propeller-fixed"]
 def run(command, env=None, capture=True):
     """Runs command under /usr/bin/time; returns (wall seconds, peak MiB, stdout)."""
     timing = os.path.join(OUT, "time.txt")
-    full = ["/usr/bin/time", "-f", "%e %M", "-o", timing] + command
+    full = ["/usr/bin/time", "-f", "%e %M %U %S", "-o", timing] + command
     result = subprocess.run(full, stdout=subprocess.PIPE if capture else None,
                             stderr=subprocess.PIPE, text=True, env=env)
     if result.returncode != 0:
         sys.stderr.write(result.stderr)
         raise RuntimeError("failed: %s" % " ".join(command))
+    global LAST_CPU
     with open(timing) as f:
-        seconds, kib = f.read().split()[-2:]
+        seconds, kib, user, system = f.read().split()[-4:]
+    LAST_CPU = float(user) + float(system)
     return float(seconds), float(kib) / 1024, (result.stdout or "") + result.stderr
 
 
@@ -109,7 +114,7 @@ def smooth(name, threads, extra=(), tag=""):
     h = history(csv_path)
     visits = sum(r["NodeVisits"] for r in h[1:])
     full = max(r["NodeVisits"] for r in h[1:]) if len(h) > 1 else 0
-    return {"case": name, "threads": threads, "wall": wall, "peak": peak,
+    return {"case": name, "threads": threads, "wall": wall, "peak": peak, "cpu": LAST_CPU,
             "smoothing": h[-1]["Seconds"], "sweeps": len(h) - 1, "visits": visits,
             "sweep_equivalents": visits / full if full else 0.0,
             "rate": visits / h[-1]["Seconds"] if h[-1]["Seconds"] > 0 else float("nan"),
@@ -192,6 +197,35 @@ def print_table(title, header, rows, formats):
         print("  ".join(cells))
 
 
+def variants(names, threads, spec, plot):
+    """Each case once per flag set, printed side by side with ratios to the first set."""
+    sets = []
+    for item in spec.split(";"):
+        label, _, flags = item.partition("=")
+        sets.append((label.strip(), flags.split()))
+    rows = []
+    for name in names:
+        runs = [smooth(name, threads, flags, tag="-" + label) for label, flags in sets]
+        first = runs[0]
+        for (label, _), r in zip(sets, runs):
+            rows.append(("%s %s" % (name, label), r["sweeps"], r["sweep_equivalents"],
+                         r["smoothing"], r["cpu"], r["cpu"] / first["cpu"], r["min"], r["mean"],
+                         r["min"] - first["min"], r["mean"] - first["mean"], r["inverted"]))
+        if plot:
+            picture = os.path.join(ROOT, "Documentation", "pictures", "sweeps_%s.png" % name)
+            subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "Scripts", "plot_history.py"),
+                            picture] + ["%s=%s" % (label, r["output"][:-4] + ".csv")
+                                        for (label, _), r in zip(sets, runs)], check=True)
+            print("wrote", picture)
+    print_table("variants (%d threads; CPU: user + system seconds of the whole hcsmooth run, the "
+                "steadier figure on a shared machine; ratio and differences to the first)" %
+                threads,
+                ["case / flags", "sweeps", "sweep eq.", "smooth s", "CPU s", "CPU ratio",
+                 "min q", "mean q", "d min", "d mean", "inverted"], rows,
+                ["%s", "%d", "%.1f", "%.2f", "%.2f", "%.2f", "%.4f", "%.4f", "%+.4f", "%+.4f",
+                 "%d"])
+
+
 def main():
     global OUT
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -200,6 +234,12 @@ def main():
     ap.add_argument("--cases", default=None, help="comma-separated case names")
     ap.add_argument("--threads", default="1,2", help="thread counts to run (default 1,2)")
     ap.add_argument("--repeat", type=int, default=1, help="runs per thread count (best kept)")
+    ap.add_argument("--variants", default=None,
+                    help="NAME=FLAGS;... hcsmooth flag sets to compare (see the module doc)")
+    ap.add_argument("--only-variants", action="store_true",
+                    help="with --variants: skip the thread-scaling runs")
+    ap.add_argument("--plot", action="store_true",
+                    help="plot the variants' histories into Documentation/pictures")
     ap.add_argument("--keep", default=os.path.join(ROOT, "build", "benchmark"),
                     help="folder for outputs (default build/benchmark)")
     args = ap.parse_args()
@@ -213,23 +253,25 @@ def main():
 
     results = {}
     for name in names:
-        for t in threads:
+        for t in ([] if args.only_variants else threads):
             best = None
             for _ in range(args.repeat):
                 r = smooth(name, t)
                 best = r if best is None or r["smoothing"] < best["smoothing"] else best
             results[(name, t)] = best
     rows = []
-    for (name, t), r in results.items():
-        rows.append((name, t, r["wall"], r["smoothing"], r["sweeps"], r["sweep_equivalents"],
-                     r["rate"], r["min"], r["mean"], r["inverted"], r["peak"]))
-    print_table("hcsmooth (wall: reading + smoothing + writing; visits/s over the smoothing time)",
-                ["case", "threads", "wall s", "smooth s", "sweeps", "sweep eq.", "visits/s",
-                 "min q", "mean q", "inverted", "peak MiB"],
-                rows, ["%s", "%d", "%.2f", "%.2f", "%d", "%.1f", "%.0f", "%.4f", "%.4f", "%d",
-                       "%.0f"])
+    for (name, t), r in results.items():  # empty with --only-variants
+        rows.append((name, t, r["wall"], r["smoothing"], r["cpu"], r["sweeps"],
+                     r["sweep_equivalents"], r["rate"], r["min"], r["mean"], r["inverted"],
+                     r["peak"]))
+    print_table("hcsmooth (wall: reading + smoothing + writing; CPU: user + system of the run; "
+                "visits/s over the smoothing time)",
+                ["case", "threads", "wall s", "smooth s", "CPU s", "sweeps", "sweep eq.",
+                 "visits/s", "min q", "mean q", "inverted", "peak MiB"],
+                rows, ["%s", "%d", "%.2f", "%.2f", "%.2f", "%d", "%.1f", "%.0f", "%.4f", "%.4f",
+                       "%d", "%.0f"])
 
-    if 1 in threads and len(threads) > 1:
+    if results and 1 in threads and len(threads) > 1:
         scaling = []
         for name in names:
             base = results[(name, 1)]
@@ -242,7 +284,7 @@ def main():
                     ["case", "threads", "speed-up", "nodes vs 1 thread"], scaling,
                     ["%s", "%d", "%.2f", "%s"])
 
-    if args.peers:
+    if args.peers and results:
         peer_rows = []
         for name in names:
             ours = results[(name, max(threads))]
@@ -259,7 +301,10 @@ def main():
                      "inverted", "solve ratio", "wall ratio"], peer_rows,
                     ["%s", "%.2f", "%.2f", "%.0f", "%.4f", "%.4f", "%d", "%s", "%s"])
 
-    if "propeller-1m" in names:
+    if args.variants:
+        variants(names, max(threads), args.variants, args.plot)
+
+    if "propeller-1m" in names and results:
         r = results[("propeller-1m", max(threads))]
         grid = grid_mebibytes(os.path.join(DATA, CASES["propeller-1m"][0]))
         print("\n1M-tet propeller: %.2f s wall (target <= 15 s), peak %.0f MiB = %.2f x the input "

@@ -15,7 +15,7 @@ namespace
 constexpr double Infinity = std::numeric_limits<double>::infinity();
 
 template<int N>
-double ObjectiveImpl(const ReferenceElement& ref, const double* X, double delta)
+double ObjectiveImpl(const ReferenceElement& ref, const double* X, double delta, double exponent)
 {
   double f = 0.0;
   for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
@@ -25,7 +25,15 @@ double ObjectiveImpl(const ReferenceElement& ref, const double* X, double delta)
     {
       return Infinity;
     }
-    f += 0.5 * ref.Weight(q) * (eta - 1.0) * (eta - 1.0);
+    if (exponent == 2.0)
+    {
+      f += 0.5 * ref.Weight(q) * (eta - 1.0) * (eta - 1.0);
+    }
+    else
+    {
+      double first, second;
+      f += ref.Weight(q) * DistortionPenalty(eta - 1.0, exponent, first, second);
+    }
   }
   return f;
 }
@@ -36,7 +44,8 @@ double NodeDerivativesImpl(const ReferenceElement& ref,
   int a,
   double delta,
   double* gradient,
-  double* hessian)
+  double* hessian,
+  double exponent)
 {
   using Vector = Eigen::Matrix<double, N, 1>;
   using Matrix = Eigen::Matrix<double, N, N>;
@@ -67,9 +76,19 @@ double NodeDerivativesImpl(const ReferenceElement& ref,
     hessEta.noalias() += (F * d2P / N) * (c * c.transpose());
     const double w = ref.Weight(q);
     const double e = eta - 1.0;
-    f += 0.5 * w * e * e;
-    g += (w * e) * gradEta;
-    H += w * (gradEta * gradEta.transpose() + e * hessEta);
+    if (exponent == 2.0)
+    {
+      f += 0.5 * w * e * e;
+      g += (w * e) * gradEta;
+      H += w * (gradEta * gradEta.transpose() + e * hessEta);
+    }
+    else
+    {
+      double first, second;
+      f += w * DistortionPenalty(e, exponent, first, second);
+      g += (w * first) * gradEta;
+      H += w * (second * gradEta * gradEta.transpose() + first * hessEta);
+    }
   }
   return f;
 }
@@ -227,9 +246,10 @@ void CornerDistortionsImpl(const ReferenceElement& ref, const double* X, double*
 
 } // namespace
 
-double ElementObjective(const ReferenceElement& ref, const double* X, double delta)
+double ElementObjective(const ReferenceElement& ref, const double* X, double delta, double exponent)
 {
-  return ref.Dimension() == 2 ? ObjectiveImpl<2>(ref, X, delta) : ObjectiveImpl<3>(ref, X, delta);
+  return ref.Dimension() == 2 ? ObjectiveImpl<2>(ref, X, delta, exponent)
+                              : ObjectiveImpl<3>(ref, X, delta, exponent);
 }
 
 double ElementObjectiveNodeDerivatives(const ReferenceElement& ref,
@@ -237,10 +257,12 @@ double ElementObjectiveNodeDerivatives(const ReferenceElement& ref,
   int a,
   double delta,
   double* gradient,
-  double* hessian)
+  double* hessian,
+  double exponent)
 {
-  return ref.Dimension() == 2 ? NodeDerivativesImpl<2>(ref, X, a, delta, gradient, hessian)
-                              : NodeDerivativesImpl<3>(ref, X, a, delta, gradient, hessian);
+  return ref.Dimension() == 2
+           ? NodeDerivativesImpl<2>(ref, X, a, delta, gradient, hessian, exponent)
+           : NodeDerivativesImpl<3>(ref, X, a, delta, gradient, hessian, exponent);
 }
 
 double ProvedQuality(const ReferenceElement& ref, const double* X)

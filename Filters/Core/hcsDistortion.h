@@ -10,6 +10,9 @@
 //   distortion   eta_e = ||eta||_e / ||1||_e = sqrt(sum_q W_q eta(S_q)^2)   (delta = 0, Eq. 4)
 //   quality      q_e   = 1 / eta_e, and q_e = 0 for an inverted element
 //   objective    f_e   = 1/2 ||eta* - 1||_e^2 = 1/2 sum_q W_q (eta*(S_q) - 1)^2  (Eq. 5/7)
+//   or, with an exponent p > 2 (an option beyond the paper), f_e = 1/p sum_q W_q |eta* - 1|^p:
+//   Eq. 5 trades the worst elements for the sum of squares; a higher power weights them more,
+//   so the minimum quality rises at some cost in the mean (Documentation/performance.md).
 //
 // Derivatives with respect to node a: S_q = sum_i x_i b_{q,i}^T, so moving x_a by u changes
 // S_q by the RANK-ONE matrix u b^T (b = b_{q,a}); the determinant is then affine in u
@@ -81,7 +84,11 @@ Eigen::Matrix<double, N, N> SampleJacobian(const ReferenceElement& ref, const do
 /// X: node coordinates of one element, node-major, ElementDimension(type) doubles per node
 /// (2D elements take in-plane coordinates), VTK node order. delta in units of det S.
 /// Returns f_e = 1/2 sum_q W_q (eta*(S_q) - 1)^2; +inf if delta = 0 and some det S_q <= 0.
-double ElementObjective(const ReferenceElement& ref, const double* X, double delta);
+/// exponent p >= 2: f_e = 1/p sum_q W_q |eta*(S_q) - 1|^p (p = 2 is exactly Eq. 5).
+double ElementObjective(const ReferenceElement& ref,
+  const double* X,
+  double delta,
+  double exponent = 2.0);
 
 /// Value of the element objective and its gradient (dim) and Hessian (dim x dim, row-major)
 /// with respect to the coordinates of local node `a`. No heap allocation.
@@ -92,7 +99,19 @@ double ElementObjectiveNodeDerivatives(const ReferenceElement& ref,
   int a,
   double delta,
   double* gradient,
-  double* hessian);
+  double* hessian,
+  double exponent = 2.0);
+
+/// The penalty of one point's distortion, phi(e) = |e|^p / p of e = eta* - 1, with phi'(e) and
+/// phi''(e), for p > 2 (p = 2 is e^2 / 2, written out where it is used).
+inline double DistortionPenalty(double e, double p, double& first, double& second)
+{
+  const double m = std::abs(e);
+  const double power = m > 0.0 ? std::pow(m, p - 2.0) : 0.0; // |e|^(p-2)
+  first = e * power;
+  second = (p - 1.0) * power;
+  return m * m * power / p;
+}
 
 struct ElementQuality
 {

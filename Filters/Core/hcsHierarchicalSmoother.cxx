@@ -13,6 +13,7 @@
 #include "hcsStepGuard.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -26,6 +27,16 @@ namespace
 
 // Progress is reported (and abort checked) every this many node visits.
 constexpr long long ProgressInterval = 256;
+
+// Displacement recorded for a node that an active-set sweep skipped (a visit that does not move
+// its node records -1).
+constexpr double Skipped = -2.0;
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point start)
+{
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 // The unknowns of a node visit: t on a curve, (u,v) on a surface, xyz inside a volume mesh, the
 // in-plane coordinates inside a planar mesh.
@@ -77,10 +88,11 @@ StageNodes CollectStageNodes(const SmoothingMesh& mesh, const SmootherOptions& o
 std::string CheckOptions(const SmootherOptions& options)
 {
   if (!(options.Tolerance > 0.0) || options.MaximumSweeps < 0 ||
-      options.NewtonIterationsPerVisit < 1)
+      options.NewtonIterationsPerVisit < 1 ||
+      !(options.DistortionExponent >= 2.0 && options.DistortionExponent <= 64.0))
   {
     return "invalid options: Tolerance must be > 0, MaximumSweeps >= 0, "
-           "NewtonIterationsPerVisit >= 1";
+           "NewtonIterationsPerVisit >= 1, DistortionExponent in [2, 64]";
   }
   return {};
 }
@@ -210,6 +222,7 @@ struct SweepTally
   long long Visits = 0;
   long long Moved = 0;
   long long Rejected = 0;
+  double StageSeconds[3] = { 0.0, 0.0, 0.0 }; ///< curve, surface, interior
 };
 
 // The progress callback of Run: a non-decreasing fraction, about every ProgressInterval visits.
@@ -312,8 +325,9 @@ public:
   void SetQualityFloor(double floor) { Rules_.QualityFloor = floor; }
   long long VisitsPerSweep() const { return VisitsPerSweep_; }
 
-  /// Algorithm 1's loop body: the curve, surface and interior stages. False when aborted.
-  bool Sweep(int sweep, SweepTally& tally, ProgressMeter& meter);
+  /// Algorithm 1's loop body: the curve, surface and interior stages; every node when `full`,
+  /// else only the active ones (SmootherOptions::ActiveSetFraction). False when aborted.
+  bool Sweep(int sweep, bool full, SweepTally& tally, ProgressMeter& meter);
 
 private:
   void ScheduleStages(const StageNodes& nodes);
@@ -326,6 +340,8 @@ private:
     Stage stage,
     const GeometryModel* geometry,
     const StepGuard* guard) const;
+  bool IsActive(long long n) const;
+  void MarkNeighbourhood(long long n);
   void WriteNode(long long n, Stage stage, const NodeSolveResult& solved);
 
   SmoothingMesh& Mesh_;
@@ -352,6 +368,14 @@ private:
   std::vector<std::unique_ptr<GeometryModel>> Clones_;
   std::vector<const GeometryModel*> Geometries_; ///< per thread; [0] = Geometry_
   bool GeometryPerThread_ = false;
+  /// The active set: LastMoved_[n] is the last sweep in which n or a node sharing a cell with
+  /// it moved by more than ActiveThreshold_. Written concurrently by the visits of a colour, but
+  /// only ever with the current sweep's number and never for a node of that colour but the
+  /// visited one (nodes of a colour share no cell), so the result does not depend on the threads.
+  std::vector<std::atomic<int>> LastMoved_;
+  const double ActiveThreshold_;
+  int Sweep_ = 0;
+  bool FullSweep_ = true;
 };
 
 // Planar meshes: the in-plane coordinates of one frame for the whole mesh.
@@ -393,7 +417,14 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   , Ranges_(EntityRanges::LookUp(geometry))
   , FaceCount_(geometry != nullptr ? geometry->NumberOfEntities(2) : 0)
   , Options_(options)
+  , LastMoved_(static_cast<std::size_t>(mesh.NumberOfNodes()))
+  , ActiveThreshold_(options.ActiveSetFraction * options.Tolerance)
 {
+  for (std::atomic<int>& last : LastMoved_)
+  {
+    last.store(0, std::memory_order_relaxed);
+  }
+  Objective_.SetExponent(options.DistortionExponent);
   Newton_.MaximumIterations = options.NewtonIterationsPerVisit;
   Newton_.StepTolerance = 1e-2 * options.Tolerance;
   // Curve nodes move between their neighbours along the curve (see hcsCurveBracket.h).
@@ -444,11 +475,16 @@ void SmootherRun::CloneGeometryPerThread(bool needGeometry)
   GeometryPerThread_ = static_cast<int>(Geometries_.size()) == Arena_.Threads();
 }
 
-bool SmootherRun::Sweep(int sweep, SweepTally& tally, ProgressMeter& meter)
+bool SmootherRun::Sweep(int sweep, bool full, SweepTally& tally, ProgressMeter& meter)
 {
-  for (const StageSchedule& stage : Stages_)
+  Sweep_ = sweep;
+  FullSweep_ = full;
+  for (int k = 0; k < 3; ++k)
   {
-    if (!SmoothStage(stage, sweep, tally, meter))
+    const auto start = Clock::now();
+    const bool go = SmoothStage(Stages_[k], sweep, tally, meter);
+    tally.StageSeconds[k] += SecondsSince(start);
+    if (!go)
     {
       return false;
     }
@@ -471,6 +507,10 @@ bool SmootherRun::SmoothStage(const StageSchedule& stage,
     // (The place for a per-colour exchange of a distributed run: the colour's nodes are final.)
     for (std::size_t v = 0; v < colour.size(); ++v)
     {
+      if (Displacements_[v] == Skipped)
+      {
+        continue;
+      }
       ++tally.Visits;
       tally.Rejected += Rejections_[v];
       if (Displacements_[v] >= 0.0)
@@ -500,7 +540,18 @@ void SmootherRun::SmoothColour(Stage stage, const std::vector<long long>& colour
     for (std::ptrdiff_t v = begin; v < end; ++v)
     {
       const auto i = static_cast<std::size_t>(v);
-      Displacements_[i] = VisitNode(colour[i], stage, geometry, Rejections_[i]);
+      const long long n = colour[i];
+      if (!IsActive(n))
+      {
+        Displacements_[i] = Skipped;
+        Rejections_[i] = 0;
+        continue;
+      }
+      Displacements_[i] = VisitNode(n, stage, geometry, Rejections_[i]);
+      if (Displacements_[i] > ActiveThreshold_)
+      {
+        MarkNeighbourhood(n);
+      }
     }
   };
   const auto size = static_cast<std::ptrdiff_t>(colour.size());
@@ -511,6 +562,30 @@ void SmootherRun::SmoothColour(Stage stage, const std::vector<long long>& colour
   else
   {
     body(0, size, 0);
+  }
+}
+
+// Whether node n is visited in the current sweep: always in a full sweep, otherwise if its
+// neighbourhood moved since the previous sweep began (a conservative "since its last visit").
+bool SmootherRun::IsActive(long long n) const
+{
+  return FullSweep_ ||
+         LastMoved_[static_cast<std::size_t>(n)].load(std::memory_order_relaxed) >= Sweep_ - 1;
+}
+
+// Node n moved: every node sharing a cell with it (and n) has a new local objective.
+void SmootherRun::MarkNeighbourhood(long long n)
+{
+  const auto i = static_cast<std::size_t>(n);
+  for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
+  {
+    const auto cell = static_cast<std::size_t>(Topology_.NodeCells[static_cast<std::size_t>(k)]);
+    for (long long a = Mesh_.CellOffsets[cell]; a < Mesh_.CellOffsets[cell + 1]; ++a)
+    {
+      const auto other =
+        static_cast<std::size_t>(Mesh_.CellConnectivity[static_cast<std::size_t>(a)]);
+      LastMoved_[other].store(Sweep_, std::memory_order_relaxed);
+    }
   }
 }
 
@@ -745,10 +820,11 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     result.Message = "aborted before the first sweep";
     return finish(input.Inverted);
   }
+  bool full = true; // the first sweep visits every node
   for (int sweep = 1; sweep <= Options_.MaximumSweeps; ++sweep)
   {
     SweepTally tally;
-    if (!run.Sweep(sweep, tally, meter))
+    if (!run.Sweep(sweep, full, tally, meter))
     {
       result.Aborted = true;
       result.Message = "aborted by the caller during sweep " + std::to_string(sweep);
@@ -756,18 +832,34 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     }
     // The objective of the sweep with its own deltas (monotone within the sweep), then the
     // deltas of the next sweep from the new state.
+    const auto evaluation = Clock::now();
     const MeshState state = run.Evaluate(true);
-    result.History.push_back(MakeRecord(sweep, state, delta, elapsed()));
-    result.History.back().MaximumDisplacement = tally.MaximumDisplacement;
-    result.History.back().NodeVisits = tally.Visits;
-    result.History.back().MovedNodes = tally.Moved;
-    result.History.back().RejectedSteps = tally.Rejected;
+    SweepRecord record = MakeRecord(sweep, state, delta, elapsed());
+    record.MaximumDisplacement = tally.MaximumDisplacement;
+    record.NodeVisits = tally.Visits;
+    record.MovedNodes = tally.Moved;
+    record.RejectedSteps = tally.Rejected;
+    record.FullSweep = full;
+    record.CurveSeconds = tally.StageSeconds[0];
+    record.SurfaceSeconds = tally.StageSeconds[1];
+    record.VolumeSeconds = tally.StageSeconds[2];
     delta = run.ChooseDelta(state);
-    // Line 20 of Algorithm 1.
+    record.EvaluationSeconds = SecondsSince(evaluation);
+    result.History.push_back(record);
+    // Line 20 of Algorithm 1, judged on a sweep that visited every node: after an active-set
+    // sweep below the tolerance, a full sweep checks the nodes it skipped.
     if (tally.MaximumDisplacement < Options_.Tolerance)
     {
-      result.Converged = true;
-      break;
+      if (full)
+      {
+        result.Converged = true;
+        break;
+      }
+      full = true;
+    }
+    else
+    {
+      full = !(Options_.ActiveSetFraction > 0.0);
     }
     meter.AfterSweep(sweep, tally.MaximumDisplacement);
   }

@@ -53,6 +53,19 @@ struct SmootherOptions
   /// where cells are inverted their number around the node never grows. Off: the objective
   /// alone decides (the paper's method).
   bool GuaranteeValidity = true;
+  /// Active set: after the first sweep a node is visited only if a node it shares a cell with
+  /// (or itself) moved by more than ActiveSetFraction * Tolerance (relative to that node's local
+  /// size) since its previous visit; nodes whose neighbourhood stood still would barely move.
+  /// The stopping rule is unchanged: the run converges only after a sweep that visited every
+  /// node and moved none by Tolerance or more (an active-set sweep below the tolerance is
+  /// followed by a full one). <= 0 (the default): every sweep visits every node (Algorithm 1 as
+  /// printed). 1 saves 10 to 45 % of the visits at a quality within 0.002 (performance.md).
+  double ActiveSetFraction = 0.0;
+  /// The power p of the element objective, f_e = 1/p sum_q W_q |eta*_q - 1|^p (hcsDistortion.h),
+  /// in [2, 64]. 2 (the default) is the paper's Eq. 5, the sum of squares, which the minimum
+  /// quality pays for; a higher p weights the worst elements more: a higher minimum quality for
+  /// a slightly lower mean (the trade-off table of Documentation/performance.md).
+  double DistortionExponent = 2.0;
 };
 
 struct SweepRecord
@@ -70,6 +83,13 @@ struct SweepRecord
   long long MovedNodes = 0;    ///< visits that moved their node
   long long RejectedSteps = 0; ///< line-search trials the validity guard refused
   double Seconds = 0.0;        ///< wall time since Run() started
+  bool FullSweep = true;       ///< every node was visited (false: an active-set sweep)
+  /// Wall time of the sweep's stages: curve nodes, surface nodes, interior (volume or plane)
+  /// nodes, and the evaluation of the whole mesh after the sweep (objective, quality, delta).
+  double CurveSeconds = 0.0;
+  double SurfaceSeconds = 0.0;
+  double VolumeSeconds = 0.0;
+  double EvaluationSeconds = 0.0;
 };
 
 struct SmootherResult

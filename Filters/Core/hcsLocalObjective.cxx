@@ -69,7 +69,7 @@ double LocalObjective::Value(long long node, const double x[3]) const
     const long long cell = Topology_->NodeCells[slot];
     GatherCell(cell, Topology_->NodeLocalIndex[slot], y, X);
     value += ElementObjective(
-      *Topology_->CellReference[static_cast<std::size_t>(cell)], X, CellDelta(cell));
+      *Topology_->CellReference[static_cast<std::size_t>(cell)], X, CellDelta(cell), Exponent_);
   }
   return value;
 }
@@ -95,8 +95,14 @@ double LocalObjective::Derivatives(long long node,
     GatherCell(cell, a, y, X);
     double ge[3];
     double he[9];
-    value += ElementObjectiveNodeDerivatives(
-      *Topology_->CellReference[static_cast<std::size_t>(cell)], X, a, CellDelta(cell), ge, he);
+    value +=
+      ElementObjectiveNodeDerivatives(*Topology_->CellReference[static_cast<std::size_t>(cell)],
+        X,
+        a,
+        CellDelta(cell),
+        ge,
+        he,
+        Exponent_);
     for (int i = 0; i < d; ++i)
     {
       g[i] += ge[i];
@@ -157,8 +163,8 @@ double LocalObjective::GlobalValue() const
   for (long long c = 0; c < Mesh_->NumberOfCells(); ++c)
   {
     GatherCell(c, -1, nullptr, X);
-    value +=
-      ElementObjective(*Topology_->CellReference[static_cast<std::size_t>(c)], X, CellDelta(c));
+    value += ElementObjective(
+      *Topology_->CellReference[static_cast<std::size_t>(c)], X, CellDelta(c), Exponent_);
   }
   return value;
 }

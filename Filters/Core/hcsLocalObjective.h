@@ -47,6 +47,9 @@ public:
   {
     return CellDeltas_ != nullptr ? CellDeltas_[static_cast<std::size_t>(cell)] : Delta_;
   }
+  /// The power p of the element objective (ElementObjective): 2 is the paper's Eq. 5.
+  void SetExponent(double exponent) { Exponent_ = exponent; }
+  double Exponent() const { return Exponent_; }
 
   /// f_v with node `node` moved to xyz position x (other nodes at the working coordinates).
   double Value(long long node, const double x[3]) const;
@@ -90,6 +93,7 @@ private:
   int Dimension_;
   double Delta_ = 0.0;
   const double* CellDeltas_ = nullptr;
+  double Exponent_ = 2.0;
 };
 
 } // namespace hcs

@@ -61,7 +61,7 @@ void EvaluateBlock(const SmoothingTopology& topology,
     p.SumMeasure += std::abs(ElementMeasure(ref, X));
     if (withObjective)
     {
-      p.Objective += ElementObjective(ref, X, objective.CellDelta(c));
+      p.Objective += ElementObjective(ref, X, objective.CellDelta(c), objective.Exponent());
     }
   }
 }

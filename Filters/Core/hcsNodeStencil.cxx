@@ -17,6 +17,7 @@ NodeStencil::NodeStencil(const LocalObjective& objective, long long node, const 
   , Dimension_(objective.ElementCoordinateDimension())
 {
   objective.ToElementCoordinates(x0, Y0_);
+  Exponent_ = objective.Exponent();
   if (Dimension_ == 2)
   {
     Build<2>(objective, Y0_);
@@ -252,7 +253,7 @@ inline bool NodeStencil::Factor(const Term& term,
   return GeneralFactor<N>(sigma, term.Delta, derivatives, P, dP, d2P);
 }
 
-template<int N>
+template<int N, bool General>
 double NodeStencil::ValueImpl(const double* d) const
 {
   constexpr double InverseN = 1.0 / N; // a multiplication, not a division, per term
@@ -279,12 +280,20 @@ double NodeStencil::ValueImpl(const double* d) const
       return std::numeric_limits<double>::infinity();
     }
     const double e = std::max(F, 0.0) * P * InverseN - 1.0;
-    f += 0.5 * term.Weight * e * e;
+    if constexpr (General)
+    {
+      double first, second;
+      f += term.Weight * DistortionPenalty(e, Exponent_, first, second);
+    }
+    else
+    {
+      f += 0.5 * term.Weight * e * e;
+    }
   }
   return f;
 }
 
-template<int N>
+template<int N, bool General>
 double NodeStencil::DerivativesImpl(const double* d, double* g, double* H) const
 {
   constexpr double InverseN = 1.0 / N;
@@ -320,10 +329,19 @@ double NodeStencil::DerivativesImpl(const double* d, double* g, double* H) const
     }
     // The closed forms of hcsDistortion.h with s = S b and c = cof(S) b (constant in d),
     // accumulated as weighted outer products: H += w g g^T + alpha (s c^T + c s^T) +
-    // gamma c c^T + beta I.
+    // gamma c c^T + beta I. With the penalty phi(e) of e = eta - 1 (e^2 / 2 for the paper's
+    // objective), the g g^T weight is w phi''(e) and the others w phi'(e).
     const double* c = term.C;
     const double w = term.Weight;
     const double e = F * P * InverseN - 1.0;
+    double first = e; // phi'(e)
+    double outer = w; // w phi''(e)
+    if constexpr (General)
+    {
+      double second;
+      f += w * DistortionPenalty(e, Exponent_, first, second);
+      outer = w * second;
+    }
     const double a = 2.0 * P * InverseN;
     const double mixed = 2.0 * dP * InverseN;
     const double half = 0.5 * F * mixed;
@@ -332,18 +350,28 @@ double NodeStencil::DerivativesImpl(const double* d, double* g, double* H) const
     for (int i = 0; i < N; ++i)
     {
       gradEta[i] = a * s[i] + half * c[i];
-      wg[i] = w * gradEta[i];
+      wg[i] = outer * gradEta[i];
     }
-    const double we = w * e;
+    const double we = w * first;
     const double alpha = we * mixed;
     const double gamma = we * F * d2P * InverseN;
     diagonal += we * a * term.BB;
-    f += 0.5 * we * e;
+    if constexpr (!General)
+    {
+      f += 0.5 * we * e;
+    }
     double as[N];
     double gc[N];
     for (int i = 0; i < N; ++i)
     {
-      gs[i] += e * wg[i];
+      if constexpr (General)
+      {
+        gs[i] += we * gradEta[i];
+      }
+      else
+      {
+        gs[i] += e * wg[i];
+      }
       as[i] = alpha * s[i];
       gc[i] = gamma * c[i];
     }
@@ -375,7 +403,11 @@ double NodeStencil::Value(const double x[3]) const
   double y[3];
   Objective_->ToElementCoordinates(x, y);
   const double d[3] = { y[0] - Y0_[0], y[1] - Y0_[1], Dimension_ == 3 ? y[2] - Y0_[2] : 0.0 };
-  return Dimension_ == 2 ? ValueImpl<2>(d) : ValueImpl<3>(d);
+  if (Exponent_ != 2.0)
+  {
+    return Dimension_ == 2 ? ValueImpl<2, true>(d) : ValueImpl<3, true>(d);
+  }
+  return Dimension_ == 2 ? ValueImpl<2, false>(d) : ValueImpl<3, false>(d);
 }
 
 double NodeStencil::Derivatives(const double x[3], double gradient[3], double hessian[9]) const
@@ -385,7 +417,16 @@ double NodeStencil::Derivatives(const double x[3], double gradient[3], double he
   const double d[3] = { y[0] - Y0_[0], y[1] - Y0_[1], Dimension_ == 3 ? y[2] - Y0_[2] : 0.0 };
   double g[3];
   double H[9];
-  const double value = Dimension_ == 2 ? DerivativesImpl<2>(d, g, H) : DerivativesImpl<3>(d, g, H);
+  double value;
+  if (Exponent_ != 2.0)
+  {
+    value = Dimension_ == 2 ? DerivativesImpl<2, true>(d, g, H) : DerivativesImpl<3, true>(d, g, H);
+  }
+  else
+  {
+    value =
+      Dimension_ == 2 ? DerivativesImpl<2, false>(d, g, H) : DerivativesImpl<3, false>(d, g, H);
+  }
   Objective_->LiftDerivatives(g, H, gradient, hessian);
   return value;
 }

@@ -78,9 +78,10 @@ private:
   template<int N>
   bool Factor(const Term& term, double sigma, bool derivatives, double& P, double& dP, double& d2P)
     const;
-  template<int N>
+  // General: the element objective's exponent is not 2 (DistortionPenalty instead of e^2 / 2).
+  template<int N, bool General>
   double ValueImpl(const double* d) const;
-  template<int N>
+  template<int N, bool General>
   double DerivativesImpl(const double* d, double* g, double* H) const;
 
   const LocalObjective* Objective_;
@@ -88,6 +89,7 @@ private:
   int Dimension_;
   int Count_ = 0;
   double Y0_[3] = { 0, 0, 0 }; // x0 in element coordinates
+  double Exponent_ = 2.0;
   std::array<Term, InlineTerms> Inline_;
   std::vector<Term> Overflow_;
 };

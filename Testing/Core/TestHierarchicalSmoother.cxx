@@ -186,7 +186,10 @@ TEST(HierarchicalSmoother, TangledHexMeshOfUnitCubeIsUntangled)
   const hcs::SmoothingMesh input = mesh;
   ASSERT_GT(CountInverted(mesh), 10);
 
-  const hcs::HierarchicalSmoother smoother(&model, hcs::SmootherOptions{});
+  // Algorithm 1 as printed: every node in every sweep (the active set is tested on its own).
+  hcs::SmootherOptions options;
+  options.ActiveSetFraction = 0.0;
+  const hcs::HierarchicalSmoother smoother(&model, options);
   const hcs::SmootherResult result = smoother.Run(mesh);
   ASSERT_TRUE(result.Message.empty()) << result.Message;
   EXPECT_TRUE(result.Converged);

@@ -31,6 +31,7 @@ hcs::SmootherResult RunWith(const hcs_test::AnalyticModel& model,
 {
   hcs::SmootherOptions options;
   options.Threads = threads;
+  options.ActiveSetFraction = 1.0; // the active set's marks are written by concurrent visits
   options.MaximumSweeps = 15;
   return hcs::HierarchicalSmoother(&model, options).Run(mesh);
 }
@@ -51,6 +52,7 @@ void ExpectIdentical(const hcs::SmoothingMesh& a,
   {
     EXPECT_EQ(ra.History[s].Objective, rb.History[s].Objective) << "sweep " << s;
     EXPECT_EQ(ra.History[s].MovedNodes, rb.History[s].MovedNodes) << "sweep " << s;
+    EXPECT_EQ(ra.History[s].NodeVisits, rb.History[s].NodeVisits) << "sweep " << s;
   }
 }
 
@@ -69,6 +71,13 @@ TEST(HierarchicalSmootherThreads, ResultDoesNotDependOnTheThreadCount)
     hcs::SmoothingMesh serial = input;
     const hcs::SmootherResult serialResult = RunWith(model, serial, 1);
     ASSERT_FALSE(serialResult.History.empty()) << serialResult.Message;
+    // The active set must have skipped nodes, so its marks are compared too.
+    bool skipped = false;
+    for (const hcs::SweepRecord& r : serialResult.History)
+    {
+      skipped = skipped || !r.FullSweep;
+    }
+    EXPECT_TRUE(skipped);
     EXPECT_EQ(serialResult.History.back().InvertedCount, 0);
 
     model.ThreadSafeClones = true; // curve and surface stages in parallel too
