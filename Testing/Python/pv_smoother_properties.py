@@ -52,6 +52,8 @@ settings = {
     "CADParametricCoordinates": ["POINTS", "CADParametricCoordinates"],
     "Tolerance": 1e-4,
     "MaximumSweeps": 300,
+    "ActiveSetFraction": 0.0,  # the defaults: every node every sweep, the paper's objective
+    "DistortionExponent": 2.0,
     "AutomaticDelta": 1,
     "Delta": 2e-3,
     # paraview.simple names properties after their labels, which match the C++ setters.
