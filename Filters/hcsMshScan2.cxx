@@ -9,39 +9,17 @@
 namespace hcs
 {
 
-namespace
-{
-/// The C string gmsh compares, from the second byte of a line (see hcsMshScan4.cxx).
-std::string Tail(const std::string& line)
-{
-  const std::string tail = line.size() > 1 ? line.substr(1) : std::string();
-  return tail.substr(0, tail.find('\0'));
-}
-
-bool StartsWith(const std::string& text, const char* prefix)
-{
-  return text.compare(0, std::strlen(prefix), prefix) == 0;
-}
-} // namespace
-
 //------------------------------------------------------------------------------------------------
 void MshScanner::Scan2()
 {
   std::string str = "XXX";
   while (true)
   {
-    while (str.empty() || str[0] != '$')
-    {
-      if (!this->Source_.GetLine(str, 256) || this->Source_.Eof())
-      {
-        break;
-      }
-    }
-    if (this->Source_.Eof())
+    if (!this->NextSectionLine(str, 256))
     {
       break;
     }
-    const std::string name = Tail(str);
+    const std::string name = SectionName(str);
     const std::string title = "$" + name.substr(0, name.find_first_of("\r\n"));
     if (StartsWith(name, "MeshFormat"))
     {

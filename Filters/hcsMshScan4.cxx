@@ -12,19 +12,6 @@ namespace hcs
 
 namespace
 {
-/// What gmsh compares of a line read by fgets: the C string that starts at its second byte
-/// (strncmp(&str[1], ...), which stops at a NUL).
-std::string Tail(const std::string& line)
-{
-  const std::string tail = line.size() > 1 ? line.substr(1) : std::string();
-  return tail.substr(0, tail.find('\0'));
-}
-
-bool StartsWith(const std::string& text, const char* prefix)
-{
-  return text.compare(0, std::strlen(prefix), prefix) == 0;
-}
-
 constexpr long long MaximumDimension = 3;
 } // namespace
 
@@ -34,18 +21,11 @@ void MshScanner::Scan4()
   std::string str = "x";
   while (true)
   {
-    while (str.empty() || str[0] != '$')
-    {
-      if (!this->Source_.GetLine(str, 1024) || this->Source_.Eof())
-      {
-        break;
-      }
-    }
-    if (this->Source_.Eof())
+    if (!this->NextSectionLine(str, 1024))
     {
       break;
     }
-    const std::string name = Tail(str);
+    const std::string name = SectionName(str);
     const std::string end = "End" + name;
     const std::string title = "$" + name.substr(0, name.find_first_of("\r\n"));
     if (StartsWith(name, "MeshFormat"))
@@ -88,7 +68,7 @@ void MshScanner::Scan4()
       this->Refuse(title, "post-processing data is not read: save the mesh without views");
     }
     // Like gmsh: skip to the line that starts (after its first character) with End<name>.
-    while (Tail(str).compare(0, end.size(), end) != 0)
+    while (SectionName(str).compare(0, end.size(), end) != 0)
     {
       if (!this->Source_.GetLine(str, 1024) || this->Source_.Eof())
       {

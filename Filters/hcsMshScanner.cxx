@@ -14,6 +14,30 @@ namespace hcs
 {
 
 //------------------------------------------------------------------------------------------------
+bool MshScanner::NextSectionLine(std::string& line, std::size_t bufferSize)
+{
+  while (line.empty() || line[0] != '$')
+  {
+    if (!this->Source_.GetLine(line, bufferSize) || this->Source_.Eof())
+    {
+      break;
+    }
+  }
+  return !this->Source_.Eof();
+}
+
+std::string MshScanner::SectionName(const std::string& line)
+{
+  const std::string tail = line.size() > 1 ? line.substr(1) : std::string();
+  return tail.substr(0, tail.find('\0'));
+}
+
+bool MshScanner::StartsWith(const std::string& text, const char* prefix)
+{
+  return text.compare(0, std::strlen(prefix), prefix) == 0;
+}
+
+//------------------------------------------------------------------------------------------------
 int MshTagSet::Finish()
 {
   if (this->Tags_.empty())

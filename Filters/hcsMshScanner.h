@@ -60,6 +60,13 @@ public:
 private:
   // ---- shared (hcsMshScanner.cxx) ----
   [[noreturn]] void Fail(const std::string& message) const;
+  /// gmsh's section loop: lines read with fgets(buffer of `bufferSize`) up to the next one that
+  /// starts with '$', left in `line`; false at the end of the file.
+  bool NextSectionLine(std::string& line, std::size_t bufferSize);
+  /// What gmsh compares of such a line: the C string that starts at its second byte
+  /// (strncmp(&str[1], ...), which stops at a NUL).
+  static std::string SectionName(const std::string& line);
+  static bool StartsWith(const std::string& text, const char* prefix);
   std::string Where() const;
   /// Enters section `name` (for messages); refuses a second section of that kind.
   void BeginSection(const std::string& name);
