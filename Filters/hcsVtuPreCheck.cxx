@@ -33,6 +33,22 @@ const std::set<std::string>& NumericTypes()
   return types;
 }
 
+/// VTK's reader loops over the components of an array looking for ComponentName<i>
+/// attributes before it allocates anything: with NumberOfComponents="4294967296" it is still
+/// busy after minutes (found by Testing/Fuzz). No mesh array has this many components.
+constexpr long long MaximumComponents = 1 << 16;
+
+bool ComponentCountIsSane(const std::string& text)
+{
+  static const std::regex integer("\\s*\\+?[0-9]{1,9}\\s*");
+  if (!std::regex_match(text, integer))
+  {
+    return false;
+  }
+  const long long value = std::stoll(text);
+  return value >= 1 && value <= MaximumComponents;
+}
+
 /// The XML part of the file: everything before the raw appended data (or the whole file).
 std::string ReadHeader(const std::string& path, bool& ok)
 {
@@ -87,6 +103,15 @@ std::string PreCheckVtu(const std::string& path)
     const std::string kind = (*it)[1].str();
     const std::string type = Attribute(tag, "type", found);
     const std::string name = Attribute(tag, "Name", found);
+    const std::string components = Attribute(tag, "NumberOfComponents", found);
+    if (found && !ComponentCountIsSane(components))
+    {
+      std::ostringstream message;
+      message << "has a <" << kind << "> '" << name << "' with NumberOfComponents=\"" << components
+              << "\" (line " << LineOf(header, static_cast<std::size_t>(it->position()))
+              << "): it must be an integer in [1, " << MaximumComponents << "]";
+      return message.str();
+    }
     const bool numeric = NumericTypes().count(type) > 0;
     if (!numeric && !(kind == "Array" && type == "String"))
     {

@@ -1,5 +1,6 @@
-"""The .vtu inputs of Testing/Data/vtu_crashers (found by Testing/Fuzz) kill VTK 9.2's own
-vtkXMLUnstructuredGridReader (checked here, each in a child process: a signal), and hcsmooth
+"""The .vtu inputs of Testing/Data/vtu_crashers (found by Testing/Fuzz) kill or hang VTK 9.2's own
+vtkXMLUnstructuredGridReader (checked here, each in a child process: a signal, or still running
+after VTK_HANG seconds where a good file takes a fraction of one), and hcsmooth
 refuses each with exit code 1 and an error message instead (hcsVtuPreCheck, the out-of-memory
 handler). The CAD file is a valid one: only the mesh is bad."""
 import os
@@ -22,6 +23,19 @@ def limit_memory():
     resource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))
 
 
+VTK_HANG = 20
+
+
+def vtk_alone(path):
+    """'signal N', 'hang' or 'exit N' of VTK's reader on `path` in a child process."""
+    try:
+        vtk = subprocess.run(["/usr/bin/python3", "-c", READ_WITH_VTK, path],
+                             capture_output=True, timeout=VTK_HANG, preexec_fn=limit_memory)
+    except subprocess.TimeoutExpired:
+        return "hang"
+    return ("signal %d" % -vtk.returncode) if vtk.returncode < 0 else ("exit %d" % vtk.returncode)
+
+
 failures = 0
 files = sorted(f for f in os.listdir(crashers) if f.endswith(".vtu"))
 if not files:
@@ -29,22 +43,26 @@ if not files:
     sys.exit(1)
 for name in files:
     path = os.path.join(crashers, name)
-    vtk = subprocess.run(["/usr/bin/python3", "-c", READ_WITH_VTK, path], capture_output=True,
-                         timeout=300, preexec_fn=limit_memory)
-    if vtk.returncode >= 0:
+    vtk = vtk_alone(path)
+    if vtk.startswith("exit"):
         failures += 1
-        print("FAILED: %s does not crash VTK's reader (exit %d): not a regression input"
-              % (name, vtk.returncode))
+        print("FAILED: %s neither crashes nor hangs VTK's reader (%s): not a regression input"
+              % (name, vtk))
     output = os.path.join(out_dir, "vtu_crasher_out.vtu")
-    result = subprocess.run([binary, path, "--cad", cad, "-o", output], capture_output=True,
-                            text=True, timeout=300, preexec_fn=limit_memory)
+    try:
+        result = subprocess.run([binary, path, "--cad", cad, "-o", output], capture_output=True,
+                                text=True, timeout=120, preexec_fn=limit_memory)
+    except subprocess.TimeoutExpired:
+        failures += 1
+        print("FAILED: %s: hcsmooth still running after 120 s" % name)
+        continue
     errors = [line for line in result.stderr.splitlines() if line.startswith("hcsmooth: error:")]
     if result.returncode != 1 or not errors or os.path.exists(output):
         failures += 1
         print("FAILED: %s: hcsmooth exit %d, stderr %r" % (name, result.returncode,
                                                            result.stderr[-300:]))
     else:
-        print("%-45s VTK alone: signal %d; hcsmooth: %s" % (name, -vtk.returncode, errors[0]))
+        print("%-45s VTK alone: %s; hcsmooth: %s" % (name, vtk, errors[0]))
 
 if failures:
     sys.exit(1)
