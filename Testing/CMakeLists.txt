@@ -105,4 +105,5 @@ if(HCS_PVBATCH AND MPIEXEC_EXECUTABLE)
 endif()
 
 add_subdirectory(External)
+add_subdirectory(Fuzz)
 add_subdirectory(GUI)

@@ -8,9 +8,10 @@ every mutant in a child process with a timeout, through one target:
   gmsh       libgmsh alone (gmsh.open from Python): shows what the pre-scan stands between
 
 A mutant is a crash when the child dies on a signal or a sanitizer reports an error, a hang
-when it outlives the timeout, and a silent failure when it fails without a message. The tally
-goes to OUT/tally.json and is printed as a table; crashing and hanging mutants are kept in
-OUT/kept/. `--minimize FILE` shrinks one crashing input (lines, then bytes) keeping its outcome.
+when it outlives the timeout, and a silent failure when it fails without a message. Each
+outcome is appended to OUT/results.jsonl as soon as it is known (a rerun with the same OUT
+skips the mutants already there: resume); the tally of the requested range goes to
+OUT/tally.json and is printed as a table; crashing and hanging mutants are kept in OUT/kept/. `--minimize FILE` shrinks one crashing input (lines, then bytes) keeping its outcome.
 
 Usage (after make_seeds.py SEEDS BUILD/bin/hcsmooth):
   python3 Testing/Fuzz/fuzz_inputs.py --seeds SEEDS --out OUT --count 10000 --target hcsmooth \
@@ -30,6 +31,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -341,11 +343,53 @@ def first_message(stderr):
     return stderr.strip()[:300]
 
 
+class ForkServer:
+    """hcsmoothForkServer (Testing/Fuzz/hcsmoothForkServer.cxx): hcsmooth's main() in a child
+    forked per mutant, without the 0.2 s of dynamic loading per process. One per thread."""
+    local = threading.local()
+
+    def __init__(self, binary):
+        self.binary = binary
+        self.process = None
+
+    @classmethod
+    def mine(cls, binary):
+        if getattr(cls.local, "server", None) is None:
+            cls.local.server = ForkServer(binary)
+        return cls.local.server
+
+    def run(self, args, timeout, stderr_file):
+        """(returncode as subprocess gives it: negative for a signal, None for a hang, stderr)."""
+        if self.process is None or self.process.poll() is not None:
+            self.process = subprocess.Popen([self.binary], stdin=subprocess.PIPE,
+                                            stdout=subprocess.PIPE, text=True)
+        line = "\t".join([stderr_file, str(timeout), str(MEMORY_LIMIT[0])] + args[1:])
+        self.process.stdin.write(line + "\n")
+        self.process.stdin.flush()
+        answer = self.process.stdout.readline().split()
+        with open(stderr_file, "rb") as f:
+            stderr = f.read().decode("utf-8", "replace")
+        os.remove(stderr_file)
+        if not answer or answer[0] not in ("exit", "signal", "hang"):
+            raise RuntimeError("fork server: %r" % answer)
+        if answer[0] == "hang":
+            return None, stderr
+        return (int(answer[1]) if answer[0] == "exit" else -int(answer[1])), stderr
+
+
+FORK_SERVER = [None]  # path of hcsmoothForkServer, or None: one hcsmooth process per mutant
+
+
 def run_hcsmooth(binary, path, cad, kind, timeout, scratch):
     if kind.startswith("vtu"):
         args = [binary, path, "--cad", cad, "-o", scratch, "--max-sweeps", "3", "-q"]
     else:
         args = [binary, path, "--cad", cad, "--dry-run", "-q"]
+    if FORK_SERVER[0]:
+        code, stderr = ForkServer.mine(FORK_SERVER[0]).run(args, timeout, scratch + ".stderr")
+        if code is None:
+            return "hang", first_message(stderr)
+        return classify(code, stderr, False), first_message(stderr)
     try:
         p = subprocess.run(args, capture_output=True, timeout=timeout, preexec_fn=limit_memory)
         stderr = p.stderr.decode("utf-8", "replace")
@@ -432,17 +476,26 @@ def make_mutant(seeds, index, out_dir):
     return path, seed, what
 
 
-def campaign(args):
-    with open(os.path.join(args.seeds, "seeds.json")) as f:
-        seeds = json.load(f)
-    if args.kinds != "all":
-        seeds = [s for s in seeds if s["format"].startswith(args.kinds)]
-    os.makedirs(os.path.join(args.out, "mutants"), exist_ok=True)
-    os.makedirs(os.path.join(args.out, "kept"), exist_ok=True)
-    indices = range(args.start, args.start + args.count)
-    made = {i: make_mutant(seeds, i, args.out) for i in indices}
+def load_results(path):
+    """The results already in OUT/results.jsonl (one JSON object a line): a campaign appends
+    each mutant's outcome as soon as it has it, so an interrupted run loses nothing and a rerun
+    with the same arguments continues where it stopped."""
     results = {}
-    started = time.time()
+    if os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                try:
+                    entry = json.loads(line)
+                except ValueError:  # a line cut by the interruption
+                    continue
+                results[entry["index"]] = entry
+    return results
+
+
+def run_chunk(args, seeds, chunk):
+    """Makes the mutants of `chunk`, runs them through the target, returns {index: (outcome,
+    message)} and the mutants made; the caller records and removes them."""
+    made = {i: make_mutant(seeds, i, args.out) for i in chunk}
     if args.target == "hcsmooth":
         def one(i):
             path, seed, _ = made[i]
@@ -453,47 +506,76 @@ def campaign(args):
                 os.remove(scratch)
             return i, outcome
         with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-            for i, outcome in pool.map(one, indices):
-                results[i] = outcome
+            return dict(pool.map(one, chunk)), made
+    child = os.path.join(HERE, "fuzz_child.py")
+    if args.target == "pvpython":
+        command = ["pvpython", "--force-offscreen-rendering", child, "paraview"]
     else:
-        child = os.path.join(HERE, "fuzz_child.py")
-        if args.target == "pvpython":
-            command = ["pvpython", "--force-offscreen-rendering", child, "paraview"]
-        else:
-            command = ["/usr/bin/python3", child, "gmsh"]
-        env = dict(os.environ, HCS_PLUGIN=args.plugin or "")
-        items = [(i, made[i][0], made[i][1]["cad"], made[i][1]["format"]) for i in indices]
-        batches = [items[k::args.jobs] for k in range(args.jobs)]
-        with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
-            for part in pool.map(lambda b: run_batch(command, b, args.timeout, env), batches):
-                results.update(part)
-    return report(args, made, results, time.time() - started)
+        command = ["/usr/bin/python3", child, "gmsh"]
+    env = dict(os.environ, HCS_PLUGIN=args.plugin or "")
+    items = [(i, made[i][0], made[i][1]["cad"], made[i][1]["format"]) for i in chunk]
+    batches = [items[k::args.jobs] for k in range(args.jobs)]
+    results = {}
+    with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+        for part in pool.map(lambda b: run_batch(command, b, args.timeout, env), batches):
+            results.update(part)
+    return results, made
 
 
-def report(args, made, results, seconds):
+def campaign(args):
+    with open(os.path.join(args.seeds, "seeds.json")) as f:
+        seeds = json.load(f)
+    if args.kinds != "all":
+        seeds = [s for s in seeds if s["format"].startswith(args.kinds)]
+    os.makedirs(os.path.join(args.out, "mutants"), exist_ok=True)
+    os.makedirs(os.path.join(args.out, "kept"), exist_ok=True)
+    log = os.path.join(args.out, "results.jsonl")
+    results = load_results(log)
+    todo = [i for i in range(args.start, args.start + args.count) if i not in results]
+    started = time.time()
+    with open(log, "a") as out:
+        for k in range(0, len(todo), args.chunk):
+            part, made = run_chunk(args, seeds, todo[k:k + args.chunk])
+            for i in sorted(part):
+                path, seed, what = made[i]
+                outcome, message = part[i]
+                if outcome.startswith("crash") or outcome in ("hang", "silent-failure"):
+                    shutil.copy(path, os.path.join(args.out, "kept", os.path.basename(path)))
+                results[i] = {"index": i, "outcome": outcome, "message": message,
+                              "format": seed["format"], "seed": seed["file"],
+                              "cad": seed["cad"], "mutation": what,
+                              "file": os.path.basename(path)}
+                out.write(json.dumps(results[i]) + "\n")
+            out.flush()
+            for path, _, _ in made.values():
+                os.remove(path)
+            if not args.quiet_progress:
+                print("%d/%d mutants, %.0f s" % (k + len(part), len(todo),
+                                                  time.time() - started), flush=True)
+    chosen = {i: results[i] for i in range(args.start, args.start + args.count) if i in results}
+    return report(args, chosen, time.time() - started)
+
+
+def report(args, results, seconds):
     tally = collections.Counter()
     by_format = collections.defaultdict(collections.Counter)
     bad = []
     reasons = collections.Counter()
-    for i, (outcome, message) in sorted(results.items()):
-        path, seed, what = made[i]
+    for i, entry in sorted(results.items()):
+        outcome, message = entry["outcome"], entry["message"]
         tally[outcome] += 1
         # The kind of message, without its numbers, file names and positions.
         reasons[re.sub(r"'[^']*'|[0-9]+", "#", message)[:110]] += 1
-        by_format[seed["format"]][outcome] += 1
+        by_format[entry["format"]][outcome] += 1
         if outcome.startswith("crash") or outcome in ("hang", "silent-failure"):
-            kept = os.path.join(args.out, "kept", os.path.basename(path))
-            shutil.copy(path, kept)
-            bad.append({"index": i, "outcome": outcome, "seed": seed["file"], "cad": seed["cad"],
-                        "mutation": what, "message": message, "file": kept})
-        os.remove(path)
-    summary = {"target": args.target, "mutants": len(results), "seconds": round(seconds),
-               "outcomes": dict(tally),
+            bad.append(dict(entry, file=os.path.join(args.out, "kept", entry["file"])))
+    summary = {"target": args.target, "mutants": len(results),
+               "seconds_this_run": round(seconds), "outcomes": dict(tally),
                "by_format": {k: dict(v) for k, v in sorted(by_format.items())},
                "messages": dict(reasons.most_common(60)), "bad": bad}
     with open(os.path.join(args.out, "tally.json"), "w") as f:
         json.dump(summary, f, indent=1)
-    print("target %s: %d mutants in %d s" % (args.target, len(results), seconds))
+    print("target %s: %d mutants (%d s in this run)" % (args.target, len(results), seconds))
     kinds = sorted(tally)
     print("| format | " + " | ".join(kinds) + " |")
     print("|---|" + "---|" * len(kinds))
@@ -595,10 +677,15 @@ def main():
     parser.add_argument("--start", type=int, default=0)
     parser.add_argument("--target", choices=["hcsmooth", "pvpython", "gmsh"], default="hcsmooth")
     parser.add_argument("--binary", help="hcsmooth executable")
+    parser.add_argument("--fork-server", help="hcsmoothForkServer executable: run hcsmooth's "
+                        "main() in a child forked per mutant (same code, no start-up cost)")
     parser.add_argument("--plugin", help="the ParaView plugin .so (pvpython target)")
     parser.add_argument("--kinds", default="all", help="msh, vtu or all seeds")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--timeout", type=float, default=60)
+    parser.add_argument("--chunk", type=int, default=100,
+                        help="mutants made, run and recorded together")
+    parser.add_argument("--quiet-progress", action="store_true")
     parser.add_argument("--memory-limit", type=float, default=4,
                         help="GiB of address space per child (0: none, for sanitizer builds)")
     parser.add_argument("--minimize", help="shrink this crashing input")
@@ -607,6 +694,7 @@ def main():
     parser.add_argument("--budget", type=int, default=1500, help="--minimize: most probes")
     args = parser.parse_args()
     MEMORY_LIMIT[0] = int(args.memory_limit * (1 << 30))
+    FORK_SERVER[0] = args.fork_server
     if args.replay:
         sys.exit(replay(args))
     sys.exit(minimize(args) if args.minimize else campaign(args))
