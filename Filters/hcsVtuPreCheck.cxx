@@ -69,6 +69,83 @@ std::string ReadHeader(const std::string& path, bool& ok)
   }
   return text;
 }
+
+/// The most values a file of this size can hold, however written: ASCII takes two bytes a value,
+/// raw binary one at least, and no compressor VTK offers (zlib: 1032:1 at most, LZ4, LZMA) comes
+/// near 8192:1. A count beyond it is corrupt; VTK would try to allocate it first (a count of
+/// 1e11 in an 8 kB file aborted VTK 9.2's reader under a 4 GiB memory limit, found by the
+/// fuzzer).
+double MostValues(const std::string& path)
+{
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  return 8192.0 * static_cast<double>(std::max<std::streamoff>(file.tellg(), 0));
+}
+
+/// A count attribute as a number: -1 when it is not a plain non-negative integer, a huge value
+/// when it has more digits than any count.
+double Count(const std::string& text)
+{
+  static const std::regex integer("\\s*\\+?([0-9]+)\\s*");
+  std::smatch match;
+  if (!std::regex_match(text, match, integer))
+  {
+    return -1;
+  }
+  return match[1].length() > 18 ? 1e300 : static_cast<double>(std::stoll(match[1].str()));
+}
+
+/// What is wrong with one tag: the element as the message names it and why; empty when fine.
+struct Problem
+{
+  std::string Subject;
+  std::string Reason;
+};
+
+/// What is wrong with a <DataArray> or <Array> tag.
+Problem CheckArray(const std::string& tag, const std::string& kind, double mostValues)
+{
+  bool found = false;
+  const std::string type = Attribute(tag, "type", found);
+  const std::string what = "a <" + kind + "> '" + Attribute(tag, "Name", found) + "'";
+  const std::string components = Attribute(tag, "NumberOfComponents", found);
+  if (found && !ComponentCountIsSane(components))
+  {
+    return { what + " with NumberOfComponents=\"" + components + "\"",
+      "it must be an integer in [1, " + std::to_string(MaximumComponents) + "]" };
+  }
+  const double width = found ? Count(components) : 1.0;
+  const std::string tuples = Attribute(tag, "NumberOfTuples", found);
+  if (found && (Count(tuples) < 0 || Count(tuples) * width > mostValues))
+  {
+    return { what + " with NumberOfTuples=\"" + tuples + "\"",
+      "not a count, or more values than the file can hold" };
+  }
+  // A vtkDataArray (<DataArray>) must have a numeric type, a generic array (<Array>, field
+  // data) a numeric type or String.
+  if (NumericTypes().count(type) == 0 && !(kind == "Array" && type == "String"))
+  {
+    return { what + " of type '" + type + "'",
+      kind == "DataArray" ? "a DataArray must have a numeric type"
+                          : "an Array must be numeric or String" };
+  }
+  return {};
+}
+
+/// What is wrong with the point and cell counts of a <Piece> tag.
+Problem CheckPiece(const std::string& tag, double mostValues)
+{
+  for (const char* name : { "NumberOfPoints", "NumberOfCells" })
+  {
+    bool found = false;
+    const std::string count = Attribute(tag, name, found);
+    if (found && (Count(count) < 0 || Count(count) > mostValues))
+    {
+      return { std::string("a <Piece> with ") + name + "=\"" + count + "\"",
+        "not a count, or more than the file can hold" };
+    }
+  }
+  return {};
+}
 } // namespace
 
 std::string PreCheckVtu(const std::string& path)
@@ -92,35 +169,19 @@ std::string PreCheckVtu(const std::string& path)
     return "is not a VTK XML unstructured grid (<VTKFile type=\"" + fileType + "\">, line " +
            std::to_string(LineOf(header, root)) + ")";
   }
-  // Every data array: a vtkDataArray (<DataArray>) must have a numeric type, a generic array
-  // (<Array>, field data) a numeric type or String.
-  const std::regex element("<(DataArray|Array)\\b[^>]*>");
+  const double values = MostValues(path);
+  const std::regex element("<(DataArray|Array|Piece)\\b[^>]*>");
   for (auto it = std::sregex_iterator(header.begin(), header.end(), element);
        it != std::sregex_iterator();
        ++it)
   {
-    const std::string tag = it->str();
-    const std::string kind = (*it)[1].str();
-    const std::string type = Attribute(tag, "type", found);
-    const std::string name = Attribute(tag, "Name", found);
-    const std::string components = Attribute(tag, "NumberOfComponents", found);
-    if (found && !ComponentCountIsSane(components))
+    const int line = LineOf(header, static_cast<std::size_t>(it->position()));
+    const Problem problem = (*it)[1].str() == "Piece"
+                              ? CheckPiece(it->str(), values)
+                              : CheckArray(it->str(), (*it)[1].str(), values);
+    if (!problem.Subject.empty())
     {
-      std::ostringstream message;
-      message << "has a <" << kind << "> '" << name << "' with NumberOfComponents=\"" << components
-              << "\" (line " << LineOf(header, static_cast<std::size_t>(it->position()))
-              << "): it must be an integer in [1, " << MaximumComponents << "]";
-      return message.str();
-    }
-    const bool numeric = NumericTypes().count(type) > 0;
-    if (!numeric && !(kind == "Array" && type == "String"))
-    {
-      std::ostringstream message;
-      message << "has a <" << kind << "> '" << name << "' of type '" << type << "' (line "
-              << LineOf(header, static_cast<std::size_t>(it->position())) << "): "
-              << (kind == "DataArray" ? "a DataArray must have a numeric type"
-                                      : "an Array must be numeric or String");
-      return message.str();
+      return "has " + problem.Subject + " (line " + std::to_string(line) + "): " + problem.Reason;
     }
   }
   return {};
