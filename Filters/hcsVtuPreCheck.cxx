@@ -5,6 +5,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <vector>
 
 namespace hcs
 {
@@ -94,6 +95,122 @@ double Count(const std::string& text)
   return match[1].length() > 18 ? 1e300 : static_cast<double>(std::stoll(match[1].str()));
 }
 
+/// The raw appended data of a file (after the '_' that follows <AppendedData>), where the
+/// compression header of each appended array is, and how it is written.
+struct AppendedData
+{
+  std::string Path;
+  std::streamoff Start = -1; // -1: no appended data
+  std::streamoff FileSize = 0;
+  bool Base64 = false;
+  bool Compressed = false;
+  bool BigEndian = false;
+  int WordSize = 4; // header_type UInt32 or UInt64
+};
+
+AppendedData FindAppendedData(const std::string& path,
+  std::size_t headerSize,
+  const std::string& rootTag)
+{
+  AppendedData data;
+  data.Path = path;
+  bool found = false;
+  data.Compressed = !Attribute(rootTag, "compressor", found).empty();
+  data.BigEndian = Attribute(rootTag, "byte_order", found) == "BigEndian";
+  data.WordSize = Attribute(rootTag, "header_type", found) == "UInt64" ? 8 : 4;
+  std::ifstream file(path, std::ios::binary | std::ios::ate);
+  data.FileSize = std::max<std::streamoff>(file.tellg(), 0);
+  file.seekg(static_cast<std::streamoff>(headerSize));
+  std::string tag;
+  std::getline(file, tag, '>');
+  if (tag.rfind("<AppendedData", 0) == 0 && file.ignore(data.FileSize, '_'))
+  {
+    data.Base64 = Attribute(tag, "encoding", found) == "base64";
+    data.Start = file.tellg();
+  }
+  return data;
+}
+
+/// Decodes base64 text (stops at the first character that is not base64).
+std::string DecodeBase64(const std::string& text)
+{
+  static const std::string alphabet =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string bytes;
+  unsigned bits = 0;
+  int count = 0;
+  for (const char c : text)
+  {
+    const std::size_t value = alphabet.find(c);
+    if (value == std::string::npos)
+    {
+      break;
+    }
+    bits = (bits << 6) | static_cast<unsigned>(value);
+    count += 6;
+    if (count >= 8)
+    {
+      count -= 8;
+      bytes.push_back(static_cast<char>((bits >> count) & 0xFF));
+    }
+  }
+  return bytes;
+}
+
+/// The first three words of the compression header of the array at `offset` of the appended
+/// data (number of blocks, block size, last block size), or an empty vector if unreadable.
+std::vector<double> CompressionHeader(const AppendedData& data, std::streamoff offset)
+{
+  std::ifstream file(data.Path, std::ios::binary);
+  file.seekg(data.Start + offset);
+  const int bytes = 3 * data.WordSize;
+  std::string raw(static_cast<std::size_t>(data.Base64 ? (bytes + 2) / 3 * 4 : bytes), '\0');
+  file.read(&raw[0], static_cast<std::streamsize>(raw.size()));
+  raw.resize(static_cast<std::size_t>(std::max<std::streamsize>(file.gcount(), 0)));
+  if (data.Base64)
+  {
+    raw = DecodeBase64(raw);
+  }
+  std::vector<double> words;
+  for (int w = 0; (w + 1) * data.WordSize <= static_cast<int>(raw.size()) && w < 3; ++w)
+  {
+    double value = 0;
+    for (int b = 0; b < data.WordSize; ++b)
+    {
+      const int at = w * data.WordSize + (data.BigEndian ? b : data.WordSize - 1 - b);
+      value = value * 256 + static_cast<unsigned char>(raw[static_cast<std::size_t>(at)]);
+    }
+    words.push_back(value);
+  }
+  return words.size() == 3 ? words : std::vector<double>();
+}
+
+/// VTK 9.2's parser sizes its block table from the header's block count before it checks
+/// anything: a corrupt count made it fill gigabytes for a minute (found by the fuzzer). The
+/// header lists one compressed size per block, so the count is bounded by the file size, and
+/// the uncompressed size by what a compressor can expand (MostValues).
+std::string CheckCompressionHeader(const std::string& tag, const AppendedData& data)
+{
+  bool found = false;
+  const double offset = Count(Attribute(tag, "offset", found));
+  if (!data.Compressed || data.Start < 0 || Attribute(tag, "format", found) != "appended")
+  {
+    return {};
+  }
+  if (offset < 0 || data.Start + offset + 3 * data.WordSize > data.FileSize)
+  {
+    return "its offset is past the end of the file";
+  }
+  const std::vector<double> words = CompressionHeader(data, static_cast<std::streamoff>(offset));
+  const double size = static_cast<double>(data.FileSize);
+  if (words.empty() || words[0] * data.WordSize > size ||
+      words[0] * std::max(words[1], words[2]) > 8192.0 * size)
+  {
+    return "its compression header is corrupt (more blocks or bytes than the file can hold)";
+  }
+  return {};
+}
+
 /// What is wrong with one tag: the element as the message names it and why; empty when fine.
 struct Problem
 {
@@ -102,7 +219,10 @@ struct Problem
 };
 
 /// What is wrong with a <DataArray> or <Array> tag.
-Problem CheckArray(const std::string& tag, const std::string& kind, double mostValues)
+Problem CheckArray(const std::string& tag,
+  const std::string& kind,
+  double mostValues,
+  const AppendedData& data)
 {
   bool found = false;
   const std::string type = Attribute(tag, "type", found);
@@ -127,6 +247,11 @@ Problem CheckArray(const std::string& tag, const std::string& kind, double mostV
     return { what + " of type '" + type + "'",
       kind == "DataArray" ? "a DataArray must have a numeric type"
                           : "an Array must be numeric or String" };
+  }
+  const std::string compression = CheckCompressionHeader(tag, data);
+  if (!compression.empty())
+  {
+    return { what, compression };
   }
   return {};
 }
@@ -170,6 +295,7 @@ std::string PreCheckVtu(const std::string& path)
            std::to_string(LineOf(header, root)) + ")";
   }
   const double values = MostValues(path);
+  const AppendedData appended = FindAppendedData(path, header.size(), rootTag);
   const std::regex element("<(DataArray|Array|Piece)\\b[^>]*>");
   for (auto it = std::sregex_iterator(header.begin(), header.end(), element);
        it != std::sregex_iterator();
@@ -178,7 +304,7 @@ std::string PreCheckVtu(const std::string& path)
     const int line = LineOf(header, static_cast<std::size_t>(it->position()));
     const Problem problem = (*it)[1].str() == "Piece"
                               ? CheckPiece(it->str(), values)
-                              : CheckArray(it->str(), (*it)[1].str(), values);
+                              : CheckArray(it->str(), (*it)[1].str(), values, appended);
     if (!problem.Subject.empty())
     {
       return "has " + problem.Subject + " (line " + std::to_string(line) + "): " + problem.Reason;

@@ -1,9 +1,10 @@
 """The .vtu inputs of Testing/Data/vtu_crashers (found by Testing/Fuzz) kill or hang VTK 9.2's own
 vtkXMLUnstructuredGridReader (checked here, each in a child process: a signal, or still running
 after VTK_HANG seconds where a good file takes a fraction of one), and hcsmooth
-refuses each with exit code 1 and an error message instead (hcsVtuPreCheck, the out-of-memory
-handler). The CAD file is a valid one: only the mesh is bad."""
+refuses each with exit code 1 and the error message of hcsVtuPreCheck, which names the element
+and its line, before VTK's reader sees the file. The CAD file is a valid one: only the mesh is bad."""
 import os
+import re
 import resource
 import subprocess
 import sys
@@ -57,7 +58,10 @@ for name in files:
         print("FAILED: %s: hcsmooth still running after 120 s" % name)
         continue
     errors = [line for line in result.stderr.splitlines() if line.startswith("hcsmooth: error:")]
-    if result.returncode != 1 or not errors or os.path.exists(output):
+    # The message must be the pre-check's, naming the element and its line: an "out of memory"
+    # from the handler of last resort would mean VTK's reader got the file after all.
+    if result.returncode != 1 or not errors or not re.search(r"line [0-9]+", errors[0]) or \
+            os.path.exists(output):
         failures += 1
         print("FAILED: %s: hcsmooth exit %d, stderr %r" % (name, result.returncode,
                                                            result.stderr[-300:]))
