@@ -10,6 +10,7 @@
 // remain).
 #include "hcsFileChecks.h"
 #include "hcsVtuPreCheck.h"
+#include "vtkCADDegreeElevation.h"
 #include "vtkGmshCADMeshReader.h"
 #include "vtkHierarchicalCADSmoother.h"
 #include "vtkMeshDistortionQuality.h"
@@ -65,6 +66,8 @@ options:
   --no-volume           do not move interior nodes
   --reproject           recompute mismatching node parameters by projection instead of failing
   --threads N           threads (default 0: every core; the result does not depend on it)
+  --order P             after smoothing, raise the mesh to Lagrange cells of order P (2-6)
+                        with the new nodes on the CAD, then smooth the curved mesh again
   --history FILE        write the convergence history (one row per sweep) as CSV
   --dry-run             print the input's quality table and stop
   -q, --quiet           print only errors and warnings
@@ -91,6 +94,7 @@ struct Options
   double ActiveSet = 0.0;
   double Exponent = 2.0;
   int Threads = 0;
+  int Order = 1; ///< > 1: smooth, elevate to this order, smooth again
   bool Curves = true, Surfaces = true, Volume = true, Reproject = false;
   bool DryRun = false, Quiet = false, Force = false;
 };
@@ -271,6 +275,15 @@ int ParseArguments(int argc, char* argv[], Options& o)
     }
     else if (arg == "--threads")
       o.Threads = integer("--threads");
+    else if (arg == "--order")
+    {
+      o.Order = integer("--order");
+      if (o.Order < 2 || o.Order > 6)
+      {
+        std::cerr << "hcsmooth: --order must be 2 to 6\n";
+        return BadCommandLine;
+      }
+    }
     else if (arg == "--delta")
     {
       o.Delta = number("--delta");
@@ -552,6 +565,26 @@ bool Smooth(const Options& o,
   return true;
 }
 
+/// Raises `mesh` to order o.Order onto the CAD; null (after its messages) when it failed.
+vtkSmartPointer<vtkUnstructuredGrid> Elevate(const Options& o, vtkUnstructuredGrid* mesh)
+{
+  vtkNew<vtkCADDegreeElevation> elevation;
+  vtkNew<MessagePrinter> messages;
+  messages->Watch(elevation);
+  elevation->SetInputData(mesh);
+  elevation->SetCADFileName(o.CAD.c_str());
+  elevation->SetOrder(o.Order);
+  elevation->SetReprojectInvalidParameters(o.Reproject);
+  if (!elevation->Update(0, nullptr) || messages->Errors > 0)
+  {
+    std::cerr << "hcsmooth: degree elevation failed; nothing was written\n";
+    return nullptr;
+  }
+  auto elevated = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  elevated->ShallowCopy(elevation->GetOutput());
+  return elevated;
+}
+
 /// Writes `path` through `write(temporary)` then renames it into place; false after a message.
 template<class WriteFunction>
 bool WriteAtomically(const std::string& path, std::string& temporary, WriteFunction write)
@@ -681,6 +714,36 @@ int Run(const Options& o)
   }
   vtkUnstructuredGrid* smoothed = smoother->GetOutput();
   vtkTable* history = vtkTable::SafeDownCast(smoother->GetOutputDataObject(1));
+  // --order: the paper's Table 2 pipeline, linear smoothing -> elevation -> high-order smoothing.
+  vtkNew<vtkHierarchicalCADSmoother> highOrder;
+  if (o.Order > 1)
+  {
+    vtkSmartPointer<vtkUnstructuredGrid> elevated = Elevate(o, smoothed);
+    if (!elevated)
+    {
+      return Failure;
+    }
+    if (!o.Quiet)
+    {
+      const Statistics linear = Summarize(smoothed);
+      PrintTable(before, &linear);
+      const Statistics e = InputStatistics(elevated);
+      std::printf("elevated to order %d: %lld cells, %lld inverted, quality min %.4f mean %.4f\n",
+        o.Order,
+        e.Count,
+        e.Inverted,
+        e.Minimum,
+        e.Mean);
+    }
+    double more = 0.0;
+    if (!Smooth(o, elevated, highOrder, more))
+    {
+      return Failure;
+    }
+    seconds += more;
+    smoothed = highOrder->GetOutput();
+    history = vtkTable::SafeDownCast(highOrder->GetOutputDataObject(1));
+  }
   const Statistics after = Summarize(smoothed);
   if (!o.Quiet)
   {

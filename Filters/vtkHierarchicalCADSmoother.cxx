@@ -317,8 +317,9 @@ bool vtkHierarchicalCADSmoother::ExtractSmoothedCells(Work& work)
   {
     vtkErrorMacro("The input has cells the smoother does not support: "
                   << hcs::DescribeUnsupportedCells(cells)
-                  << ". Supported: linear triangles and quadrilaterals (2D), tetrahedra, "
-                     "hexahedra, wedges and pyramids (3D).");
+                  << ". Supported: triangles and quadrilaterals (2D), tetrahedra, "
+                     "hexahedra, wedges (3D), linear or Lagrange of orders 2 to 6, and "
+                     "linear pyramids.");
     return false;
   }
   if (cells.InvalidPointIds > 0)

@@ -34,7 +34,10 @@
  * size); a mismatch fails the request with the nodes named, or, with
  * ReprojectInvalidParameters, is repaired by projection. Without a parameter array the
  * parameters are computed by projection (warning). Cells of the highest dimension are smoothed
- * (linear triangles/quads in a plane, or tetrahedra, hexahedra, wedges, pyramids); lower
+ * (triangles/quads in a plane, or tetrahedra, hexahedra, wedges, linear or VTK Lagrange cells
+ * of orders 2 to 6 with the same order in every direction, mixed freely, and linear pyramids;
+ * the nodes of a Lagrange cell follow the same hierarchy, see
+ * Documentation/theory-high-order.md); lower
  * dimensional cells are carried along; other cell types are rejected. Ghost points
  * (DUPLICATEPOINT) and points of no smoothed cell never move. Points with a non-finite
  * coordinate or more than 10 model sizes away from the CAD model's bounding box are errors;

@@ -5,8 +5,9 @@
       <Documentation
         long_help="Untangles and smooths a mesh while curve and surface nodes slide on the CAD model."
         short_help="Hierarchical untangling and smoothing on the CAD model.">
-        Untangles and smooths a linear mesh (planar triangles and quadrilaterals, or tetrahedra,
-        hexahedra, wedges and pyramids) without leaving the CAD model. It minimizes the
+        Untangles and smooths a mesh (planar triangles and quadrilaterals, or tetrahedra,
+        hexahedra, wedges and pyramids; linear, or VTK Lagrange cells of orders 2 to 6 except
+        pyramids) without leaving the CAD model. It minimizes the
         regularized shape distortion of the elements node by node, sweep after sweep (a
         non-linear Gauss-Seidel): nodes on CAD curves move along their curve (parameter t), nodes
         on CAD surfaces move on their surface (parameters u, v), interior nodes move freely in

@@ -1,5 +1,7 @@
 #include "hcsCurveBracket.h"
 
+#include "hcsLagrangeTopology.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -41,48 +43,58 @@ CurveBrackets CurveBrackets::Build(const SmoothingMesh& mesh,
     const int tag = mesh.NodeTag[i];
     const ParameterRange range = geometry.CurveRange(tag);
     std::vector<Neighbour>& list = lists[i];
+    auto addNeighbour = [&](long long m)
+    {
+      const auto j = static_cast<std::size_t>(m);
+      if (mesh.NodeDimension[j] == 1 && mesh.NodeTag[j] == tag)
+      {
+        Neighbour neighbour;
+        neighbour.Node = m;
+        AddOnce(list, neighbour);
+      }
+      else if (mesh.NodeDimension[j] == 0)
+      {
+        // A vertex is a neighbour along the curve only at an end of the edge; the vertex of a
+        // closed edge is at both ends, and counts once per end.
+        const double* x = mesh.Points.data() + 3 * m;
+        for (const double t : { range.Min, range.Max })
+        {
+          double p[3];
+          geometry.CurveD2(tag, t, p, nullptr, nullptr);
+          if (std::hypot(p[0] - x[0], p[1] - x[1], p[2] - x[2]) <= tolerance)
+          {
+            Neighbour neighbour;
+            neighbour.Parameter = t;
+            AddOnce(list, neighbour);
+          }
+        }
+      }
+    };
     for (long long k = topology.NodeCellOffsets[i]; k < topology.NodeCellOffsets[i + 1]; ++k)
     {
       const auto cell = static_cast<std::size_t>(topology.NodeCells[static_cast<std::size_t>(k)]);
       const int local = topology.NodeLocalIndex[static_cast<std::size_t>(k)];
       const long long* cellNodes = mesh.CellConnectivity.data() + mesh.CellOffsets[cell];
-      int edgeCount = 0;
-      const int(*edges)[2] = ElementEdges(mesh.CellTypes[cell], edgeCount);
-      for (int e = 0; e < edgeCount; ++e)
+      // Neighbours along the cell's edges: consecutive nodes of each edge's chain (its two
+      // vertices for a linear cell; vertex, edge nodes, vertex for a Lagrange cell).
+      const LagrangeTopology& shape = LagrangeTopology::Get(mesh.CellTypes[cell],
+        CellOrder(mesh.CellTypes[cell], mesh.CellOffsets[cell + 1] - mesh.CellOffsets[cell]));
+      for (int e = 0; e < shape.NumberOfEdges(); ++e)
       {
-        if (edges[e][0] != local && edges[e][1] != local)
+        const std::vector<int>& chain = shape.EdgeChain(e);
+        const auto at = std::find(chain.begin(), chain.end(), local);
+        if (at == chain.end())
         {
           continue;
         }
-        const long long m = cellNodes[edges[e][0] == local ? edges[e][1] : edges[e][0]];
-        const auto j = static_cast<std::size_t>(m);
-        Neighbour neighbour;
-        if (mesh.NodeDimension[j] == 1 && mesh.NodeTag[j] == tag)
+        for (const int side : { -1, 1 })
         {
-          neighbour.Node = m;
-        }
-        else if (mesh.NodeDimension[j] == 0)
-        {
-          // A vertex is a neighbour along the curve only at an end of the edge; the vertex of a
-          // closed edge is at both ends, and counts once per end.
-          const double* x = mesh.Points.data() + 3 * m;
-          for (const double t : { range.Min, range.Max })
+          if ((side < 0 && at == chain.begin()) || (side > 0 && at + 1 == chain.end()))
           {
-            double p[3];
-            geometry.CurveD2(tag, t, p, nullptr, nullptr);
-            if (std::hypot(p[0] - x[0], p[1] - x[1], p[2] - x[2]) <= tolerance)
-            {
-              neighbour.Parameter = t;
-              AddOnce(list, neighbour);
-            }
+            continue;
           }
-          continue;
+          addNeighbour(cellNodes[*(at + side)]);
         }
-        else
-        {
-          continue;
-        }
-        AddOnce(list, neighbour);
       }
     }
   }

@@ -14,6 +14,17 @@ namespace
 
 constexpr double Infinity = std::numeric_limits<double>::infinity();
 
+// phi(e) of one point's e = eta* - 1: e^2 / 2 (Eq. 5) or |e|^p / p (DistortionPenalty).
+inline double PointPenalty(double e, double exponent)
+{
+  if (exponent == 2.0)
+  {
+    return 0.5 * e * e;
+  }
+  double first, second;
+  return DistortionPenalty(e, exponent, first, second);
+}
+
 template<int N>
 double ObjectiveImpl(const ReferenceElement& ref, const double* X, double delta, double exponent)
 {
@@ -25,17 +36,65 @@ double ObjectiveImpl(const ReferenceElement& ref, const double* X, double delta,
     {
       return Infinity;
     }
-    if (exponent == 2.0)
+    f += ref.Weight(q) * PointPenalty(eta - 1.0, exponent);
+  }
+  // Lagrange elements: the node samples (linear elements have none).
+  for (int s = 0; s < ref.NumberOfSamplePoints(); ++s)
+  {
+    const double eta = PointwiseDistortion<N>(SampleJacobian<N>(ref, X, s), delta);
+    if (!std::isfinite(eta))
     {
-      f += 0.5 * ref.Weight(q) * (eta - 1.0) * (eta - 1.0);
+      return Infinity;
     }
-    else
-    {
-      double first, second;
-      f += ref.Weight(q) * DistortionPenalty(eta - 1.0, exponent, first, second);
-    }
+    f += ref.SampleWeight(s) * PointPenalty(eta - 1.0, exponent);
   }
   return f;
+}
+
+// One point of the element objective's derivatives with respect to node a: S at the point,
+// b the node's ideal gradient there, w the point's weight. False (and nothing added) when the
+// point is inverted with delta = 0.
+template<int N>
+inline bool AccumulateNodeDerivatives(const Eigen::Matrix<double, N, N>& S,
+  const Eigen::Map<const Eigen::Matrix<double, N, 1>>& b,
+  double w,
+  double delta,
+  double exponent,
+  double& f,
+  Eigen::Map<Eigen::Matrix<double, N, 1>>& g,
+  Eigen::Map<Eigen::Matrix<double, N, N, Eigen::RowMajor>>& H)
+{
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  double P, dP, d2P;
+  if (!DistortionDeterminantFactor<N>(S.determinant(), delta, P, dP, d2P))
+  {
+    return false;
+  }
+  // Moving node a by u changes S by u b^T: see the header for the closed forms.
+  const double F = S.squaredNorm();
+  const Vector s = S * b;
+  const Vector c = Cofactor<N>(S) * b;
+  const double eta = F * P / N;
+  const Vector gradEta = (2.0 * P * s + F * dP * c) / N;
+  Matrix hessEta = (2.0 * P * b.squaredNorm() / N) * Matrix::Identity();
+  hessEta.noalias() += (2.0 * dP / N) * (s * c.transpose() + c * s.transpose());
+  hessEta.noalias() += (F * d2P / N) * (c * c.transpose());
+  const double e = eta - 1.0;
+  if (exponent == 2.0)
+  {
+    f += 0.5 * w * e * e;
+    g += (w * e) * gradEta;
+    H += w * (gradEta * gradEta.transpose() + e * hessEta);
+  }
+  else
+  {
+    double first, second;
+    f += w * DistortionPenalty(e, exponent, first, second);
+    g += (w * first) * gradEta;
+    H += w * (second * gradEta * gradEta.transpose() + first * hessEta);
+  }
+  return true;
 }
 
 template<int N>
@@ -48,47 +107,30 @@ double NodeDerivativesImpl(const ReferenceElement& ref,
   double exponent)
 {
   using Vector = Eigen::Matrix<double, N, 1>;
-  using Matrix = Eigen::Matrix<double, N, N>;
   Eigen::Map<Vector> g(gradient);
   Eigen::Map<Eigen::Matrix<double, N, N, Eigen::RowMajor>> H(hessian);
   g.setZero();
   H.setZero();
   double f = 0.0;
-  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  bool finite = true;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints() && finite; ++q)
   {
-    const Matrix S = QuadratureJacobian<N>(ref, X, q);
-    double P, dP, d2P;
-    if (!DistortionDeterminantFactor<N>(S.determinant(), delta, P, dP, d2P))
-    {
-      g.setZero();
-      H.setZero();
-      return Infinity;
-    }
-    // Moving node a by u changes S by u b^T: see the header for the closed forms.
     const Eigen::Map<const Vector> b(ref.IdealGradients(q) + a * N);
-    const double F = S.squaredNorm();
-    const Vector s = S * b;
-    const Vector c = Cofactor<N>(S) * b;
-    const double eta = F * P / N;
-    const Vector gradEta = (2.0 * P * s + F * dP * c) / N;
-    Matrix hessEta = (2.0 * P * b.squaredNorm() / N) * Matrix::Identity();
-    hessEta.noalias() += (2.0 * dP / N) * (s * c.transpose() + c * s.transpose());
-    hessEta.noalias() += (F * d2P / N) * (c * c.transpose());
-    const double w = ref.Weight(q);
-    const double e = eta - 1.0;
-    if (exponent == 2.0)
-    {
-      f += 0.5 * w * e * e;
-      g += (w * e) * gradEta;
-      H += w * (gradEta * gradEta.transpose() + e * hessEta);
-    }
-    else
-    {
-      double first, second;
-      f += w * DistortionPenalty(e, exponent, first, second);
-      g += (w * first) * gradEta;
-      H += w * (second * gradEta * gradEta.transpose() + first * hessEta);
-    }
+    finite = AccumulateNodeDerivatives<N>(
+      QuadratureJacobian<N>(ref, X, q), b, ref.Weight(q), delta, exponent, f, g, H);
+  }
+  // Lagrange elements: the node samples (linear elements have none).
+  for (int s = 0; s < ref.NumberOfSamplePoints() && finite; ++s)
+  {
+    const Eigen::Map<const Vector> b(ref.SampleIdealGradients(s) + a * N);
+    finite = AccumulateNodeDerivatives<N>(
+      SampleJacobian<N>(ref, X, s), b, ref.SampleWeight(s), delta, exponent, f, g, H);
+  }
+  if (!finite)
+  {
+    g.setZero();
+    H.setZero();
+    return Infinity;
   }
   return f;
 }

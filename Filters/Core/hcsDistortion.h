@@ -85,6 +85,8 @@ Eigen::Matrix<double, N, N> SampleJacobian(const ReferenceElement& ref, const do
 /// (2D elements take in-plane coordinates), VTK node order. delta in units of det S.
 /// Returns f_e = 1/2 sum_q W_q (eta*(S_q) - 1)^2; +inf if delta = 0 and some det S_q <= 0.
 /// exponent p >= 2: f_e = 1/p sum_q W_q |eta*(S_q) - 1|^p (p = 2 is exactly Eq. 5).
+/// Lagrange elements add their node samples: + sum_s w_s phi(eta*(S_s) - 1) with
+/// w_s = ReferenceElement::SampleWeight (see there why).
 double ElementObjective(const ReferenceElement& ref,
   const double* X,
   double delta,

@@ -130,6 +130,11 @@ inline bool ElementTypeFromVTKCellType(int vtkType, ElementType& out)
 /// order 6 that is 729 points and 6 MB, beyond it the tables grow past any practical use.
 constexpr int MaximumLagrangeOrder = 6;
 
+/// The largest number of nodes of a supported element: the hexahedron of the highest order
+/// (buffers for one element's coordinates are sized by it).
+constexpr int MaximumElementNodeCount =
+  (MaximumLagrangeOrder + 1) * (MaximumLagrangeOrder + 1) * (MaximumLagrangeOrder + 1);
+
 /// Number of nodes of the element of a family and order (order 1: ElementNodeCount). 0 for a
 /// pyramid of order > 1 or an order outside 1..MaximumLagrangeOrder.
 constexpr int LagrangeNodeCount(ElementType type, int order)

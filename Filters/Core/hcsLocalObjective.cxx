@@ -1,5 +1,6 @@
 #include "hcsLocalObjective.h"
 
+#include "hcsCellJacobianCache.h"
 #include "hcsDistortion.h"
 #include "hcsReferenceElement.h"
 
@@ -8,8 +9,11 @@ namespace hcs
 
 namespace
 {
-// Largest linear element: the hexahedron, 8 nodes of 3 coordinates.
+// Largest linear element: the hexahedron, 8 nodes of 3 coordinates. (Lagrange cells are
+// evaluated through the Jacobian cache, without gathering their coordinates.)
 constexpr int MaximumElementCoordinates = 8 * 3;
+// Any element, for GlobalValue.
+constexpr int MaximumCoordinatesOfAnyElement = 3 * MaximumElementNodeCount;
 } // namespace
 
 LocalObjective::LocalObjective(const SmoothingMesh& mesh,
@@ -22,6 +26,11 @@ LocalObjective::LocalObjective(const SmoothingMesh& mesh,
   , Plane_(plane)
   , Dimension_(mesh.Dimension)
 {
+  auto cache = std::make_shared<CellJacobianCache>(mesh, topology, Dimension_);
+  if (!cache->Empty())
+  {
+    Cache_ = cache;
+  }
 }
 
 void LocalObjective::ToElementCoordinates(const double x[3], double* y) const
@@ -67,6 +76,12 @@ double LocalObjective::Value(long long node, const double x[3]) const
   {
     const auto slot = static_cast<std::size_t>(k);
     const long long cell = Topology_->NodeCells[slot];
+    if (Cache_ && Cache_->Covers(cell))
+    {
+      value += Cache_->Value(
+        cell, Topology_->NodeLocalIndex[slot], y, Coordinates_, CellDelta(cell), Exponent_);
+      continue;
+    }
     GatherCell(cell, Topology_->NodeLocalIndex[slot], y, X);
     value += ElementObjective(
       *Topology_->CellReference[static_cast<std::size_t>(cell)], X, CellDelta(cell), Exponent_);
@@ -92,17 +107,24 @@ double LocalObjective::Derivatives(long long node,
     const auto slot = static_cast<std::size_t>(k);
     const long long cell = Topology_->NodeCells[slot];
     const int a = Topology_->NodeLocalIndex[slot];
-    GatherCell(cell, a, y, X);
     double ge[3];
     double he[9];
-    value +=
-      ElementObjectiveNodeDerivatives(*Topology_->CellReference[static_cast<std::size_t>(cell)],
-        X,
-        a,
-        CellDelta(cell),
-        ge,
-        he,
-        Exponent_);
+    if (Cache_ && Cache_->Covers(cell))
+    {
+      value += Cache_->Derivatives(cell, a, y, Coordinates_, CellDelta(cell), ge, he, Exponent_);
+    }
+    else
+    {
+      GatherCell(cell, a, y, X);
+      value +=
+        ElementObjectiveNodeDerivatives(*Topology_->CellReference[static_cast<std::size_t>(cell)],
+          X,
+          a,
+          CellDelta(cell),
+          ge,
+          he,
+          Exponent_);
+    }
     for (int i = 0; i < d; ++i)
     {
       g[i] += ge[i];
@@ -158,7 +180,7 @@ void LocalObjective::LiftDerivatives(const double* g,
 
 double LocalObjective::GlobalValue() const
 {
-  double X[MaximumElementCoordinates];
+  double X[MaximumCoordinatesOfAnyElement];
   double value = 0.0;
   for (long long c = 0; c < Mesh_->NumberOfCells(); ++c)
   {

@@ -15,11 +15,18 @@
 #include "hcsPlanarFrame.h"
 #include "hcsSmoothingMesh.h"
 
+#include <memory>
+
 namespace hcs
 {
 
+class CellJacobianCache;
+
 /// Evaluates f_v and its derivatives for any node of a mesh. Holds pointers only: the working
-/// coordinates are owned by the caller and may change between calls (Gauss-Seidel).
+/// coordinates are owned by the caller and may change between calls (Gauss-Seidel). Lagrange
+/// cells are evaluated from their S at the quadrature points, stored and brought up to date
+/// with the working coordinates at each call (hcsCellJacobianCache.h): calls that run
+/// concurrently must not share a Lagrange cell, as the smoother's colouring guarantees.
 class LocalObjective
 {
 public:
@@ -67,7 +74,8 @@ public:
   double GlobalValue() const;
 
   /// Fills X (node-major element coordinates) for cell `cell`, replacing the node of local index
-  /// `a` (if a >= 0) by y. Returns the number of nodes.
+  /// `a` (if a >= 0) by y. Returns the number of nodes (X must hold Dimension doubles per node:
+  /// up to 3 * MaximumElementNodeCount for Lagrange cells).
   int GatherCell(long long cell, int a, const double* y, double* X) const;
 
   int ElementCoordinateDimension() const { return Dimension_; }
@@ -79,6 +87,9 @@ public:
     const double* H,
     double gradient[3],
     double hessian[9]) const;
+
+  /// The stored Jacobians of the Lagrange cells (null for a linear mesh).
+  const CellJacobianCache* JacobianCache() const { return Cache_.get(); }
 
   const SmoothingMesh& Mesh() const { return *Mesh_; }
   const SmoothingTopology& Topology() const { return *Topology_; }
@@ -94,6 +105,9 @@ private:
   double Delta_ = 0.0;
   const double* CellDeltas_ = nullptr;
   double Exponent_ = 2.0;
+  /// S at the quadrature points of the Lagrange cells (null for a linear mesh): a visit then
+  /// costs the cells' quadrature points, not points times nodes (hcsCellJacobianCache.h).
+  std::shared_ptr<const CellJacobianCache> Cache_;
 };
 
 } // namespace hcs

@@ -14,8 +14,8 @@ namespace hcs
 namespace
 {
 
-// Largest linear element: 8 nodes of 3 coordinates.
-constexpr int MaximumElementCoordinates = 24;
+// Largest element: a Lagrange hexahedron of the highest order, 3 coordinates per node.
+constexpr int MaximumElementCoordinates = 3 * MaximumElementNodeCount;
 // Cells per block of the parallel evaluation: fixed, so the sums do not depend on the threads.
 constexpr long long BlockSize = 1024;
 

@@ -1,5 +1,6 @@
 #include "hcsNodeStencil.h"
 
+#include "hcsCellJacobianCache.h"
 #include "hcsDistortion.h"
 #include "hcsReferenceElement.h"
 #include "hcsRegularization.h"
@@ -41,7 +42,8 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
   for (long long k = first; k < last; ++k)
   {
     const long long cell = topology.NodeCells[static_cast<std::size_t>(k)];
-    count += topology.CellReference[static_cast<std::size_t>(cell)]->NumberOfQuadraturePoints();
+    const ReferenceElement& ref = *topology.CellReference[static_cast<std::size_t>(cell)];
+    count += ref.NumberOfQuadraturePoints() + ref.NumberOfSamplePoints();
   }
   if (count > InlineTerms)
   {
@@ -60,6 +62,13 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
     const long long* nodes = mesh.CellConnectivity.data() + mesh.CellOffsets[cell];
     // Each cell keeps its own delta (the scale-free regularization: delta per cell).
     const double delta = objective.CellDelta(static_cast<long long>(cell));
+    const CellJacobianCache* cache = objective.JacobianCache();
+    if (cache != nullptr && cache->Covers(static_cast<long long>(cell)))
+    {
+      term = AddStoredCellTerms<N>(
+        *cache, static_cast<long long>(cell), nodes[a], a, coordinates, y0, delta, term);
+      continue;
+    }
     // The linear cells with their node count known at compile time (unrolled loops).
     switch (ref.NumberOfNodes())
     {
@@ -82,7 +91,78 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
         term = AddCellTerms<N, 0>(ref, nodes, a, coordinates, y0, delta, term);
         break;
     }
+    // Lagrange cells (a 6-node triangle of order 2 too): their node samples.
+    term = AddSampleTerms<N>(ref, nodes, a, coordinates, y0, delta, term);
   }
+}
+
+// A Lagrange cell from its stored S (hcsCellJacobianCache.h), quadrature points then node
+// samples: S with node a moved to y0 is S_q - (x_a - y0) b_{q,a}^T, Q rank-one corrections
+// instead of Q x nodes outer products (125 nodes per point for a hexahedron of order 4).
+template<int N>
+NodeStencil::Term* NodeStencil::AddStoredCellTerms(const CellJacobianCache& cache,
+  long long cell,
+  long long node,
+  int a,
+  const double* coordinates,
+  const double* y0,
+  double delta,
+  Term* term) const
+{
+  const double* S = cache.CurrentJacobians(cell, coordinates);
+  const double* B = cache.NodeGradients(cell, a);
+  const double* weights = cache.Weights(cell);
+  double u[N];
+  for (int r = 0; r < N; ++r)
+  {
+    u[r] = coordinates[N * node + r] - y0[r];
+  }
+  for (int q = 0; q < cache.Points(cell); ++q, ++term)
+  {
+    const double* b = B + N * q;
+    double Sq[N * N];
+    for (int r = 0; r < N; ++r)
+    {
+      for (int c = 0; c < N; ++c)
+      {
+        Sq[N * r + c] = S[N * N * q + N * r + c] - u[r] * b[c];
+      }
+    }
+    SetTerm<N>(Sq, b, weights[q], delta, *term);
+  }
+  return term;
+}
+
+// The node samples of a Lagrange cell (ReferenceElement::SampleWeight): terms of the same form
+// at the nodes, as in ElementObjective.
+template<int N>
+NodeStencil::Term* NodeStencil::AddSampleTerms(const ReferenceElement& ref,
+  const long long* nodes,
+  int a,
+  const double* coordinates,
+  const double* y0,
+  double delta,
+  Term* term) const
+{
+  const int count = ref.NumberOfNodes();
+  for (int s = 0; s < ref.NumberOfSamplePoints(); ++s, ++term)
+  {
+    const double* B = ref.SampleIdealGradients(s);
+    double S[N * N] = {};
+    for (int i = 0; i < count; ++i)
+    {
+      for (int r = 0; r < N && i != a; ++r)
+      {
+        const double x = coordinates[N * nodes[i] + r] - y0[r];
+        for (int c = 0; c < N; ++c)
+        {
+          S[N * r + c] += x * B[N * i + c];
+        }
+      }
+    }
+    SetTerm<N>(S, B + N * a, ref.SampleWeight(s), delta, *term);
+  }
+  return term;
 }
 
 // The terms of one cell (K nodes, or any number for K = 0). sum_i b_i = 0 (the shape functions

@@ -13,6 +13,10 @@
 // S, and no 3 x 3 matrix is built after the set-up. d is taken from x0 (not from the origin),
 // so nothing cancels when the mesh is far from the origin.
 //
+// Lagrange cells add their node samples as terms of the same form
+// (ReferenceElement::SampleWeight); their S come from the objective's stored Jacobians
+// (hcsCellJacobianCache.h), one rank-one correction per point instead of a sum over the nodes.
+//
 // The values equal LocalObjective's up to rounding (tested against it and against finite
 // differences). No heap allocation for up to InlineTerms terms (a hexahedral node has 8 x 16,
 // a tetrahedral node a few dozen); more (high valence, high order) fall back to one allocation.
@@ -26,6 +30,7 @@
 namespace hcs
 {
 
+class CellJacobianCache;
 class ReferenceElement;
 
 class NodeStencil
@@ -67,6 +72,23 @@ private:
   void Build(const LocalObjective& objective, const double* y0);
   template<int N, int K>
   Term* AddCellTerms(const ReferenceElement& ref,
+    const long long* nodes,
+    int a,
+    const double* coordinates,
+    const double* y0,
+    double delta,
+    Term* term) const;
+  template<int N>
+  Term* AddStoredCellTerms(const CellJacobianCache& cache,
+    long long cell,
+    long long node,
+    int a,
+    const double* coordinates,
+    const double* y0,
+    double delta,
+    Term* term) const;
+  template<int N>
+  Term* AddSampleTerms(const ReferenceElement& ref,
     const long long* nodes,
     int a,
     const double* coordinates,

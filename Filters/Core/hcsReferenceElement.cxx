@@ -416,6 +416,7 @@ void ReferenceElement::BuildSamples()
   const int dim = Dimension_;
   const int nodes = NumberOfNodes_;
   NumberOfSamplePoints_ = nodes;
+  SampleWeight_ = NodeObjectiveWeight / nodes;
   // D(phi_I) is constant (the straight-sided ideal is affine): take it at the first quadrature
   // point, where IdealInverseJacobians_ holds its inverse.
   Eigen::MatrixXd Jinv(dim, dim);

@@ -108,6 +108,16 @@ public:
   /// minimum scaled Jacobian: none for linear elements (they use corner frames), every node
   /// for Lagrange elements (sample s is node s).
   int NumberOfSamplePoints() const { return NumberOfSamplePoints_; }
+  /// Weight of sample s in the element OBJECTIVE (not in the distortion, quality or measure,
+  /// which are the exact integral): NodeObjectiveWeight / nodes for Lagrange elements. Why: the
+  /// barrier of the regularised distortion must act wherever the inversion test looks, as the
+  /// corner samples of the linear rules do; without it a node can sit at a dip of det S between
+  /// the quadrature points, inverted and unseen by the objective (this left one hexahedron of
+  /// the tangled toy_block_p4 inverted at an edge node).
+  double SampleWeight(int /*s*/) const { return SampleWeight_; }
+  /// The total objective weight of the node samples of a Lagrange element, relative to the
+  /// unit weight of the quadrature rule.
+  static constexpr double NodeObjectiveWeight = 0.1;
   /// Ideal-coordinate gradients at sample s, laid out as IdealGradients(q).
   const double* SampleIdealGradients(int s) const
   {
@@ -162,6 +172,7 @@ private:
   std::vector<double> MasterNodes_;
   std::vector<CornerFrame> CornerFrames_;
   int NumberOfSamplePoints_ = 0;
+  double SampleWeight_ = 0.0;
   std::vector<double> SampleIdealGradients_;
   std::vector<double> IdealJacobian_;
   std::vector<double> SampleFrameEdges_;

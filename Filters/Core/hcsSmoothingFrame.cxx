@@ -9,8 +9,8 @@ namespace hcs
 namespace
 {
 
-// Largest linear element: 8 nodes of 3 coordinates.
-constexpr int MaximumElementCoordinates = 24;
+// Largest element: a Lagrange hexahedron of the highest order, 3 coordinates per node.
+constexpr int MaximumElementCoordinates = 3 * MaximumElementNodeCount;
 
 Eigen::Vector3d NodeCentroid(const SmoothingMesh& mesh)
 {
@@ -63,8 +63,9 @@ Eigen::Vector3d CellAreaNormal(const SmoothingMesh& mesh)
   const double* vertices[8];
   for (long long c = 0; c < mesh.NumberOfCells(); ++c)
   {
+    // The polygon of the corners: the first nodes of a Lagrange cell too.
     const auto begin = mesh.CellOffsets[static_cast<std::size_t>(c)];
-    const int count = static_cast<int>(mesh.CellOffsets[static_cast<std::size_t>(c) + 1] - begin);
+    const int count = ElementNodeCount(mesh.CellTypes[static_cast<std::size_t>(c)]);
     for (int a = 0; a < count; ++a)
     {
       vertices[a] =

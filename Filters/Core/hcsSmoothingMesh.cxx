@@ -136,7 +136,7 @@ std::string ValidateSmoothingMesh(const SmoothingMesh& mesh)
   {
     const ElementType type = mesh.CellTypes[c];
     const long long count = mesh.CellOffsets[c + 1] - mesh.CellOffsets[c];
-    if (count != ElementNodeCount(type))
+    if (CellOrder(type, count) == 0)
     {
       error << "cell " << c << " (" << ElementTypeName(type) << ") has " << count << " nodes";
       return error.str();
@@ -203,7 +203,7 @@ SmoothingTopology SmoothingTopology::Build(const SmoothingMesh& mesh)
         static_cast<std::size_t>(mesh.CellConnectivity[static_cast<std::size_t>(k)]);
       const auto slot = static_cast<std::size_t>(fill[node]++);
       topology.NodeCells[slot] = static_cast<long long>(c);
-      topology.NodeLocalIndex[slot] = static_cast<unsigned char>(k - mesh.CellOffsets[c]);
+      topology.NodeLocalIndex[slot] = static_cast<std::uint16_t>(k - mesh.CellOffsets[c]);
     }
   }
   for (std::size_t n = 0; n < nodes; ++n)
@@ -216,7 +216,8 @@ SmoothingTopology SmoothingTopology::Build(const SmoothingMesh& mesh)
   topology.CellReference.resize(cells);
   for (std::size_t c = 0; c < cells; ++c)
   {
-    topology.CellReference[c] = &ReferenceElement::Get(mesh.CellTypes[c]);
+    topology.CellReference[c] = &ReferenceElement::Get(mesh.CellTypes[c],
+      CellOrder(mesh.CellTypes[c], mesh.CellOffsets[c + 1] - mesh.CellOffsets[c]));
   }
 
   // Local size: mean length of the edges of the cells around each node (edges shared by two
@@ -238,9 +239,10 @@ SmoothingTopology SmoothingTopology::Build(const SmoothingMesh& mesh)
       cellSum += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
                            (p[2] - q[2]) * (p[2] - q[2]));
     }
+    // Every node of the cell (the nodes of a Lagrange cell too: the size is the element's).
+    const auto nodeCount = static_cast<int>(mesh.CellOffsets[c + 1] - mesh.CellOffsets[c]);
     totalLength += cellSum;
     totalEdges += edgeCount;
-    const int nodeCount = ElementNodeCount(mesh.CellTypes[c]);
     for (int a = 0; a < nodeCount; ++a)
     {
       const auto node = static_cast<std::size_t>(cellNodes[a]);

@@ -10,6 +10,7 @@
 
 #include "hcsElementType.h"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,8 @@ struct SmoothingMesh
   }
 };
 
-/// Checks array sizes, offsets, connectivity ranges, node counts per cell type, and that every
+/// Checks array sizes, offsets, connectivity ranges, node counts per cell type (the linear
+/// element's, or a complete Lagrange element's of order 2..MaximumLagrangeOrder), and that every
 /// cell has the mesh's dimension. Returns an empty string when the mesh is consistent, otherwise
 /// one line describing the first problem.
 std::string ValidateSmoothingMesh(const SmoothingMesh& mesh);
@@ -64,14 +66,17 @@ struct SmoothingTopology
   /// Cells around node n: NodeCells[NodeCellOffsets[n] .. NodeCellOffsets[n+1]).
   std::vector<long long> NodeCellOffsets;
   std::vector<long long> NodeCells;
-  /// Position of node n inside each of those cells (the local index `a` of the derivatives).
-  std::vector<unsigned char> NodeLocalIndex;
+  /// Position of node n inside each of those cells (the local index `a` of the derivatives;
+  /// up to MaximumElementNodeCount - 1 for Lagrange cells).
+  std::vector<std::uint16_t> NodeLocalIndex;
 
-  /// Reference element of each cell (looked up once, not per visit).
+  /// Reference element of each cell, of its family and order (looked up once, not per visit).
   std::vector<const ReferenceElement*> CellReference;
 
   /// Mean length of the edges of the cells around each node, measured on the input mesh: the
-  /// scale of the displacement convergence test. Never zero (falls back to the mesh mean).
+  /// scale of the displacement convergence test. Never zero (falls back to the mesh mean). For
+  /// the nodes of Lagrange cells too, the edges are the cell's (between its vertices), so the
+  /// tolerance means the same fraction of the element size at every order.
   std::vector<double> LocalSize;
 
   /// The target size of each cell in the units of det S: the measure of the ideal-shaped cell of

@@ -10,8 +10,8 @@ namespace hcs
 
 namespace
 {
-// Largest linear element: 8 nodes of 3 coordinates.
-constexpr int MaximumElementCoordinates = 24;
+// Largest element: a Lagrange hexahedron of the highest order, 3 coordinates per node.
+constexpr int MaximumElementCoordinates = 3 * MaximumElementNodeCount;
 } // namespace
 
 StepGuard::StepGuard(const LocalObjective& objective,

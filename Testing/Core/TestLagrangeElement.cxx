@@ -154,7 +154,10 @@ TEST(LagrangeElement, StraightSidedElementIsItsLinearElement)
       EXPECT_NEAR(a.Distortion, b.Distortion, 1e-12 * a.Distortion);
       EXPECT_NEAR(a.MinimumScaledJacobian, b.MinimumScaledJacobian, 1e-12);
       EXPECT_NEAR(ElementMeasure(linear, Xaffine.data()), ElementMeasure(ref, X.data()), 1e-12);
-      EXPECT_NEAR(ElementObjective(linear, Xaffine.data(), 0.01),
+      // The objective adds the node samples with total weight NodeObjectiveWeight (S is the
+      // same at every point of an affine element).
+      EXPECT_NEAR((1.0 + ReferenceElement::NodeObjectiveWeight) *
+                    ElementObjective(linear, Xaffine.data(), 0.01),
         ElementObjective(ref, X.data(), 0.01),
         1e-12);
     }

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace
@@ -23,9 +24,12 @@ namespace
 // One element of `type` in a mesh of its own: the ideal element scaled by `scale`, moved ten sizes
 // away from the origin (the stencil works relative to the node, LocalObjective in absolute
 // coordinates: both stay accurate to about a digit less than double precision) and jittered.
-hcs::SmoothingMesh SingleElement(hcs::ElementType type, double scale, std::mt19937& rng)
+hcs::SmoothingMesh SingleElement(hcs::ElementType type,
+  double scale,
+  std::mt19937& rng,
+  int order = 1)
 {
-  const hcs::ReferenceElement& ref = hcs::ReferenceElement::Get(type);
+  const hcs::ReferenceElement& ref = hcs::ReferenceElement::Get(type, order);
   std::uniform_real_distribution<double> jitter(-0.15, 0.15);
   hcs::SmoothingMesh mesh;
   mesh.Dimension = ref.Dimension();
@@ -147,6 +151,29 @@ TEST(NodeStencil, MatchesLocalObjectiveOnEveryElementType)
         for (long long node = 0; node < p.Mesh.NumberOfNodes(); ++node)
         {
           CompareAlongLine(p, node, scale, rng);
+        }
+      }
+    }
+  }
+}
+
+// Lagrange cells take the generic path with their node samples (LocalObjective evaluates them
+// through its stored Jacobians, hcsCellJacobianCache.h: an independent code path).
+TEST(NodeStencil, MatchesLocalObjectiveOnLagrangeElements)
+{
+  std::mt19937 rng(13);
+  using T = hcs::ElementType;
+  for (const T type : { T::Triangle, T::Quadrilateral, T::Tetrahedron, T::Hexahedron, T::Wedge })
+  {
+    for (int order = 2; order <= 3; ++order)
+    {
+      SCOPED_TRACE(std::string(hcs::ElementTypeName(type)) + " order " + std::to_string(order));
+      for (const double relativeDelta : { 1e-9, 0.0 })
+      {
+        const Problem p(SingleElement(type, 1.0, rng, order), relativeDelta);
+        for (long long node = 0; node < p.Mesh.NumberOfNodes(); node += 3)
+        {
+          CompareAlongLine(p, node, 1.0 / order, rng);
         }
       }
     }

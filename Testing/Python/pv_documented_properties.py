@@ -18,7 +18,12 @@ from paraview import simple
 simple.LoadPlugin(os.environ["HCS_PLUGIN"], remote=False)
 
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-PROXIES = ("HierarchicalCADSmoother", "GmshCADMeshReader", "MeshDistortionQuality")
+PROXIES = (
+    "HierarchicalCADSmoother",
+    "GmshCADMeshReader",
+    "MeshDistortionQuality",
+    "CADDegreeElevation",
+)
 failures = []
 
 

@@ -1,0 +1,391 @@
+// Degree elevation onto closed-form models, checked against the models themselves:
+// - the unit cube (flat faces, straight edges): node counts of the structured grid, every new
+//   node at its straight position and classified on the right entity, qualities unchanged;
+// - a hollow cylinder (periodic circles and cylinders with seams, trimmed annulus planes): every
+//   curve and surface node exactly on its entity, no node sent across a seam, every element
+//   valid, and the volume converging to pi (R^2 - r^2) h with the order;
+// - triangles on a sphere through its poles and across its seam: every node on the sphere and
+//   next to where it belongs;
+// - the harmonic extension reproduces affine data; bad input is refused with a message.
+#include "hcsHighOrderTestModels.h"
+
+#include "hcsDegreeElevation.h"
+#include "hcsDistortion.h"
+#include "hcsHarmonicExtension.h"
+#include "hcsLagrangeBasis.h"
+#include "hcsLagrangeTopology.h"
+#include "hcsMeshQuality.h"
+#include "hcsQuadrature.h"
+#include "hcsReferenceElement.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+namespace
+{
+using hcs::ElementType;
+using hcs_test::AnalyticModel;
+using hcs_test::Vec3;
+using namespace hcs_highorder_test;
+
+hcs::MeshView View(const hcs::SmoothingMesh& mesh)
+{
+  hcs::MeshView view;
+  view.Types = mesh.CellTypes.data();
+  view.Offsets = mesh.CellOffsets.data();
+  view.Connectivity = mesh.CellConnectivity.data();
+  view.NumberOfCells = mesh.NumberOfCells();
+  view.Points = mesh.Points.data();
+  view.NumberOfPoints = mesh.NumberOfNodes();
+  return view;
+}
+
+double Distance(const double* a, const double* b)
+{
+  return std::sqrt(
+    (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+// The position node n interpolates from the input (its straight position).
+Vec3 StraightPosition(const hcs::DegreeElevationResult& result,
+  const hcs::SmoothingMesh& input,
+  long long n)
+{
+  Vec3 x{ 0, 0, 0 };
+  for (long long k = result.SourceOffsets[n]; k < result.SourceOffsets[n + 1]; ++k)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      x[c] += result.SourceWeights[k] * input.Points[3 * result.SourceNodes[k] + c];
+    }
+  }
+  return x;
+}
+
+// |x_node - entity(parameters)| for a curve or surface node, 0 otherwise.
+double ClassificationError(const AnalyticModel& model, const hcs::SmoothingMesh& mesh, long long n)
+{
+  const double* x = mesh.Points.data() + 3 * n;
+  const double* q = mesh.NodeParameters.data() + 2 * n;
+  const int tag = mesh.NodeTag[n];
+  if (mesh.NodeDimension[n] == 1)
+  {
+    const Vec3 p = model.CurvePoint(tag, q[0]);
+    return Distance(x, p.data());
+  }
+  if (mesh.NodeDimension[n] == 2)
+  {
+    const Vec3 p = model.SurfacePoint(tag, q[0], q[1]);
+    return Distance(x, p.data());
+  }
+  return 0.0;
+}
+
+TEST(DegreeElevation, StructuredCubeKeepsItsStraightElementsAndClassifiesEveryNode)
+{
+  const AnalyticModel model = CubeModel();
+  for (const bool tetrahedra : { false, true })
+  {
+    const int n = 3;
+    const hcs::SmoothingMesh linear = hcs_test::MakeCubeMesh(n, tetrahedra);
+    for (int p = 2; p <= 4; ++p)
+    {
+      SCOPED_TRACE(
+        std::string(tetrahedra ? "tetrahedra" : "hexahedra") + " order " + std::to_string(p));
+      hcs::DegreeElevationOptions options;
+      options.Order = p;
+      const hcs::DegreeElevationResult result = hcs::ElevateDegree(linear, model, options);
+      ASSERT_TRUE(result.Message.empty()) << result.Message;
+      const hcs::SmoothingMesh& mesh = result.Mesh;
+      // Grid counts: vertices, edges, faces, cells of the structured n^3 grid.
+      const long long V = (n + 1LL) * (n + 1) * (n + 1);
+      if (!tetrahedra)
+      {
+        const long long E = 3LL * n * (n + 1) * (n + 1);
+        const long long F = 3LL * n * n * (n + 1);
+        const long long C = 1LL * n * n * n;
+        EXPECT_EQ(mesh.NumberOfNodes(),
+          V + E * (p - 1) + F * (p - 1) * (p - 1) + C * (p - 1) * (p - 1) * (p - 1));
+      }
+      // Straight positions everywhere (flat faces), each node on its own entity.
+      double worst = 0.0;
+      for (long long node = 0; node < mesh.NumberOfNodes(); ++node)
+      {
+        const Vec3 straight = StraightPosition(result, linear, node);
+        worst = std::max(worst, Distance(straight.data(), mesh.Points.data() + 3 * node));
+        worst = std::max(worst, ClassificationError(model, mesh, node));
+        // Boundary coordinates: how many of x, y, z are 0 or 1 gives the dimension.
+        int onBoundary = 0;
+        for (int c = 0; c < 3; ++c)
+        {
+          const double x = mesh.Points[3 * node + c];
+          onBoundary += (std::abs(x) < 1e-12 || std::abs(x - 1) < 1e-12) ? 1 : 0;
+        }
+        EXPECT_EQ(mesh.NodeDimension[node], 3 - onBoundary) << "node " << node;
+      }
+      EXPECT_LT(worst, 1e-12);
+      // Straight elements keep their quality (the affine grid cells of the linear mesh).
+      const hcs::MeshQuality before = hcs::EvaluateMeshQuality(View(linear));
+      const hcs::MeshQuality after = hcs::EvaluateMeshQuality(View(mesh));
+      EXPECT_EQ(after.Overall.Inverted, 0);
+      EXPECT_NEAR(after.Overall.Minimum, before.Overall.Minimum, 1e-12);
+      EXPECT_NEAR(after.Overall.Mean, before.Overall.Mean, 1e-12);
+      // Every new node interpolates the input with weights summing to 1.
+      for (long long node = 0; node < mesh.NumberOfNodes(); ++node)
+      {
+        double sum = 0.0;
+        for (long long k = result.SourceOffsets[node]; k < result.SourceOffsets[node + 1]; ++k)
+          sum += result.SourceWeights[k];
+        ASSERT_NEAR(sum, 1.0, 1e-14);
+      }
+    }
+  }
+}
+
+double MeshVolume(const hcs::SmoothingMesh& mesh)
+{
+  const hcs::MeshView view = View(mesh);
+  double volume = 0.0;
+  std::vector<double> X(3 * 343);
+  for (long long c = 0; c < view.NumberOfCells; ++c)
+  {
+    hcs::GatherCellCoordinates(view, c, X.data());
+    volume += hcs::ElementMeasure(hcs::CellReferenceElement(view, c), X.data());
+  }
+  return volume;
+}
+
+// Area between the circles of radii Outer and Inner, each replaced by its interpolant of order p
+// at p + 1 equispaced angles on each of `sectors` arcs: 1/2 closed integral of x dy - y dx.
+double InterpolatedAnnulusArea(int sectors, int p)
+{
+  const hcs::QuadratureRule gauss = hcs::GaussLegendreUnitInterval(20);
+  double area = 0.0;
+  for (const double radius : { Outer, -Inner })
+  {
+    const double R = std::abs(radius);
+    for (int a = 0; a < sectors; ++a)
+    {
+      std::vector<double> X(p + 1), Y(p + 1), L(p + 1), dL(p + 1);
+      for (int j = 0; j <= p; ++j)
+      {
+        const double t = 2 * M_PI * (a + double(j) / p) / sectors;
+        X[j] = R * std::cos(t);
+        Y[j] = R * std::sin(t);
+      }
+      for (int q = 0; q < gauss.NumberOfPoints(); ++q)
+      {
+        hcs::LagrangePolynomials1D(p, gauss.Points[q], L.data(), dL.data());
+        double x = 0, y = 0, dx = 0, dy = 0;
+        for (int j = 0; j <= p; ++j)
+        {
+          x += L[j] * X[j];
+          y += L[j] * Y[j];
+          dx += dL[j] * X[j];
+          dy += dL[j] * Y[j];
+        }
+        area += (radius > 0 ? 0.5 : -0.5) * gauss.Weights[q] * (x * dy - y * dx);
+      }
+    }
+  }
+  return area;
+}
+
+TEST(DegreeElevation, HollowCylinderNodesLieOnTheirEntitiesAcrossTheSeams)
+{
+  const AnalyticModel model = HollowCylinderModel();
+  const hcs::SmoothingMesh linear = HollowCylinderMesh(2, 12, 2);
+  const double exact = M_PI * (Outer * Outer - Inner * Inner);
+  const double linearError = std::abs(MeshVolume(linear) - exact);
+  EXPECT_NEAR(MeshVolume(linear), InterpolatedAnnulusArea(12, 1), 1e-12);
+  for (int p = 2; p <= 4; ++p)
+  {
+    SCOPED_TRACE("order " + std::to_string(p));
+    hcs::DegreeElevationOptions options;
+    options.Order = p;
+    const hcs::DegreeElevationResult result = hcs::ElevateDegree(linear, model, options);
+    ASSERT_TRUE(result.Message.empty()) << result.Message;
+    const hcs::SmoothingMesh& mesh = result.Mesh;
+    const double spacing = 2 * M_PI * Outer / 12 / p;
+    long long onWalls = 0;
+    for (long long n = linear.NumberOfNodes(); n < mesh.NumberOfNodes(); ++n)
+    {
+      const double* x = mesh.Points.data() + 3 * n;
+      const double r = std::hypot(x[0], x[1]);
+      EXPECT_LT(ClassificationError(model, mesh, n), 1e-12) << "node " << n;
+      const int dim = mesh.NodeDimension[n];
+      const int tag = mesh.NodeTag[n];
+      if ((dim == 1 && tag <= 4) || (dim == 2 && tag <= 2))
+      {
+        // On a circle or a cylinder: exactly at its radius.
+        const double radius =
+          ((dim == 1 && (tag == 2 || tag == 4)) || (dim == 2 && tag == 2)) ? Outer : Inner;
+        EXPECT_NEAR(r, radius, 1e-12) << "node " << n;
+        ++onWalls;
+      }
+      if ((dim == 1 && tag <= 4) || (dim == 2 && tag >= 3))
+      {
+        EXPECT_TRUE(std::abs(x[2]) < 1e-12 || std::abs(x[2] - 1) < 1e-12) << "node " << n;
+      }
+      // Next to where the straight element puts it: no node sent around the seam.
+      const Vec3 straight = StraightPosition(result, linear, n);
+      EXPECT_LT(Distance(straight.data(), x), spacing) << "node " << n;
+    }
+    EXPECT_GT(onWalls, 0);
+    EXPECT_GT(result.NewCurveNodes, 0);
+    EXPECT_GT(result.NewSurfaceNodes, 0);
+    EXPECT_GT(result.NewInteriorNodes, 0);
+    const hcs::MeshQuality quality = hcs::EvaluateMeshQuality(View(mesh));
+    EXPECT_EQ(quality.Overall.Inverted, 0);
+    // The volume is that of the region between the two circles interpolated at p + 1
+    // equispaced angles per sector (shoelace integral of the interpolants, computed here), far
+    // closer to the exact annulus than the linear polygon's (4.5 % short with 12 sectors).
+    const double volume = MeshVolume(mesh);
+    EXPECT_NEAR(volume, InterpolatedAnnulusArea(12, p), 1e-12);
+    EXPECT_LT(std::abs(volume - exact), 0.01 * linearError) << "volume " << volume;
+  }
+}
+
+// ---- triangles on a sphere through both poles and across the seam ----------------------------
+
+TEST(DegreeElevation, SphereTrianglesStayOnTheSphereAtPolesAndSeam)
+{
+  AnalyticModel model;
+  model.Size = 2.0;
+  model.Surfaces.push_back(hcs_test::MakeSphere(1.0));
+  // A UV sphere: rings of 8 nodes at 3 latitudes, both poles; triangles fan to the poles.
+  hcs::SmoothingMesh mesh;
+  mesh.Dimension = 2;
+  const int ring = 8;
+  const double latitudes[3] = { -M_PI / 4, 0.0, M_PI / 4 };
+  auto addNode = [&](double u, double v)
+  {
+    const Vec3 x = model.SurfacePoint(1, u, v);
+    mesh.Points.insert(mesh.Points.end(), x.begin(), x.end());
+    mesh.NodeDimension.push_back(2);
+    mesh.NodeTag.push_back(1);
+    mesh.NodeParameters.insert(mesh.NodeParameters.end(), { u, v });
+  };
+  addNode(0.0, -M_PI / 2); // south pole: node 0
+  for (const double v : latitudes)
+    for (int j = 0; j < ring; ++j)
+      addNode(2 * M_PI * j / ring, v);
+  addNode(0.0, M_PI / 2); // north pole: node 1 + 3 ring
+  const long long north = 1 + 3 * ring;
+  auto node = [&](int layer, int j) { return 1 + layer * ring + (j % ring); };
+  mesh.CellOffsets.push_back(0);
+  auto triangle = [&](long long a, long long b, long long c)
+  {
+    mesh.CellConnectivity.insert(mesh.CellConnectivity.end(), { a, b, c });
+    mesh.CellOffsets.push_back(static_cast<long long>(mesh.CellConnectivity.size()));
+    mesh.CellTypes.push_back(ElementType::Triangle);
+  };
+  for (int j = 0; j < ring; ++j)
+  {
+    triangle(0, node(0, j + 1), node(0, j));
+    for (int layer = 0; layer < 2; ++layer)
+    {
+      triangle(node(layer, j), node(layer, j + 1), node(layer + 1, j + 1));
+      triangle(node(layer, j), node(layer + 1, j + 1), node(layer + 1, j));
+    }
+    triangle(north, node(2, j), node(2, j + 1));
+  }
+  for (int p = 2; p <= 4; ++p)
+  {
+    SCOPED_TRACE("order " + std::to_string(p));
+    hcs::DegreeElevationOptions options;
+    options.Order = p;
+    const hcs::DegreeElevationResult result = hcs::ElevateDegree(mesh, model, options);
+    ASSERT_TRUE(result.Message.empty()) << result.Message;
+    const double edge = 2 * M_PI / ring;
+    for (long long n = mesh.NumberOfNodes(); n < result.Mesh.NumberOfNodes(); ++n)
+    {
+      const double* x = result.Mesh.Points.data() + 3 * n;
+      EXPECT_NEAR(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]), 1.0, 1e-12);
+      EXPECT_LT(ClassificationError(model, result.Mesh, n), 1e-12);
+      const Vec3 straight = StraightPosition(result, mesh, n);
+      EXPECT_LT(Distance(straight.data(), x), 0.5 * edge) << "node " << n;
+    }
+    // On a pole triangle, the nodes along each edge from the pole run along its meridian.
+    const hcs::LagrangeTopology& topology = hcs::LagrangeTopology::Get(ElementType::Triangle, p);
+    const long long* cell = result.Mesh.CellConnectivity.data() + result.Mesh.CellOffsets[0];
+    for (int e = 0; e < topology.NumberOfEdges(); ++e)
+    {
+      const std::vector<int>& chain = topology.EdgeChain(e);
+      if (cell[chain.front()] != 0 && cell[chain.back()] != 0)
+        continue; // not an edge from the pole
+      const long long other = cell[chain.front()] == 0 ? cell[chain.back()] : cell[chain.front()];
+      const double* y = result.Mesh.Points.data() + 3 * other;
+      for (std::size_t k = 1; k + 1 < chain.size(); ++k)
+      {
+        const double* x = result.Mesh.Points.data() + 3 * cell[chain[k]];
+        // Same longitude as the edge's other end.
+        EXPECT_NEAR(std::atan2(x[1], x[0]), std::atan2(y[1], y[0]), 1e-12);
+      }
+    }
+  }
+}
+
+TEST(DegreeElevation, HarmonicExtensionReproducesAffineData)
+{
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> coefficient(-2.0, 2.0);
+  for (ElementType type : { ElementType::Triangle,
+         ElementType::Quadrilateral,
+         ElementType::Tetrahedron,
+         ElementType::Hexahedron,
+         ElementType::Wedge })
+  {
+    for (int p = 2; p <= 5; ++p)
+    {
+      const hcs::HarmonicExtension& extension = hcs::HarmonicExtension::Get(type, p);
+      const hcs::ReferenceElement& ref = hcs::ReferenceElement::Get(type, p);
+      const int dim = ref.Dimension();
+      double a[4];
+      for (double& value : a)
+        value = coefficient(rng);
+      std::vector<double> values(ref.NumberOfNodes());
+      auto affine = [&](int n)
+      {
+        double f = a[3];
+        for (int c = 0; c < dim; ++c)
+          f += a[c] * ref.MasterNodes()[n * dim + c];
+        return f;
+      };
+      for (int n = 0; n < ref.NumberOfNodes(); ++n)
+        values[n] = extension.InteriorNodes().empty() ? affine(n) : (n % 2 ? 5.0 : -5.0);
+      for (const int n : extension.BoundaryNodes())
+        values[n] = affine(n);
+      extension.Extend(values.data(), 1);
+      for (int n = 0; n < ref.NumberOfNodes(); ++n)
+        EXPECT_NEAR(values[n], affine(n), 1e-12) << hcs::ElementTypeName(type) << " " << p;
+      EXPECT_EQ(extension.BoundaryNodes().size() + extension.InteriorNodes().size(),
+        static_cast<std::size_t>(ref.NumberOfNodes()));
+    }
+  }
+}
+
+TEST(DegreeElevation, RefusesPyramidsHighOrderInputAndBadOrders)
+{
+  const AnalyticModel model = CubeModel();
+  hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(1);
+  hcs::DegreeElevationOptions options;
+  options.Order = 1;
+  EXPECT_NE(hcs::ElevateDegree(mesh, model, options).Message.find("order"), std::string::npos);
+  options.Order = hcs::MaximumLagrangeOrder + 1;
+  EXPECT_NE(hcs::ElevateDegree(mesh, model, options).Message.find("order"), std::string::npos);
+  options.Order = 2;
+  const hcs::DegreeElevationResult twice =
+    hcs::ElevateDegree(hcs::ElevateDegree(mesh, model, options).Mesh, model, options);
+  EXPECT_NE(twice.Message.find("not linear"), std::string::npos) << twice.Message;
+  // A pyramid: the cube's 8 nodes reused as a (degenerate) pyramid's 5.
+  mesh.CellTypes[0] = ElementType::Pyramid;
+  mesh.CellConnectivity.resize(5);
+  mesh.CellOffsets = { 0, 5 };
+  EXPECT_NE(hcs::ElevateDegree(mesh, model, options).Message.find("pyramid"), std::string::npos);
+}
+
+} // namespace
