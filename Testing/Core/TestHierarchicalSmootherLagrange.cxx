@@ -49,6 +49,7 @@ double DirectValue(const hcs::SmoothingMesh& mesh,
   long long n,
   const double* x,
   double delta,
+  double exponent,
   double* gradient,
   double* hessian)
 {
@@ -69,8 +70,8 @@ double DirectValue(const hcs::SmoothingMesh& mesh,
       X.insert(X.end(), p, p + 3);
     }
     double g[3], H[9];
-    value +=
-      hcs::ElementObjectiveNodeDerivatives(*topology.CellReference[c], X.data(), a, delta, g, H);
+    value += hcs::ElementObjectiveNodeDerivatives(
+      *topology.CellReference[c], X.data(), a, delta, g, H, exponent);
     for (int m = 0; m < 3; ++m)
       gradient[m] += g[m];
     for (int m = 0; m < 9; ++m)
@@ -105,11 +106,14 @@ TEST(HierarchicalSmootherLagrange, StoredJacobiansGiveTheDirectObjective)
         for (int k = 0; k < 3; ++k)
           x[k] = mesh.Points[3 * n + k] + noise(rng);
         const double delta = round % 2 ? 1e-3 : 0.0;
+        // The paper's objective, and the exponent option every fourth round.
+        const double exponent = round % 4 >= 2 ? 4.0 : 2.0;
         double g[3], H[9], gd[3], Hd[9];
         auto withDelta = objective;
         withDelta.SetDelta(delta);
+        withDelta.SetExponent(exponent);
         const double value = withDelta.Derivatives(n, x, g, H);
-        const double direct = DirectValue(mesh, topology, n, x, delta, gd, Hd);
+        const double direct = DirectValue(mesh, topology, n, x, delta, exponent, gd, Hd);
         if (!std::isfinite(direct))
         {
           ASSERT_FALSE(std::isfinite(value)); // delta = 0 at an inverted point

@@ -268,49 +268,57 @@ TEST(LagrangeElement, NodeDerivativesMatchFiniteDifferences)
         size = std::sqrt(size);
         const double delta = inverted ? 0.1 * std::pow(size, dim) : 0.0;
         const double h = 1e-4 * size / p;
-        // A vertex, the first edge node, and the last node (a face or interior node).
-        for (int a : { 0, ElementNodeCount(type), ref.NumberOfNodes() - 1 })
-        {
-          double g[3], H[9];
-          const double f = ElementObjectiveNodeDerivatives(ref, X.data(), a, delta, g, H);
-          ASSERT_TRUE(std::isfinite(f));
-          EXPECT_NEAR(f, ElementObjective(ref, X.data(), delta), 1e-12 * f);
-          Eigen::VectorXd numericG(dim);
-          Eigen::MatrixXd numericH(dim, dim);
-          for (int k = 0; k < dim; ++k)
+        // A vertex, the first edge node, and the last node (a face or interior node); the
+        // paper's objective and the exponent option (DistortionPenalty on every point). Not
+        // the exponent on the inverted element: there f ~ eta^4 ~ 1e8 and the differences of f
+        // lose the digits that the comparison needs.
+        const std::vector<double> exponents =
+          inverted ? std::vector<double>{ 2.0 } : std::vector<double>{ 2.0, 4.0 };
+        for (const double e : exponents)
+          for (int a : { 0, ElementNodeCount(type), ref.NumberOfNodes() - 1 })
           {
-            auto moved = [&](double t)
+            SCOPED_TRACE("exponent " + std::to_string(e));
+            double g[3], H[9];
+            const double f = ElementObjectiveNodeDerivatives(ref, X.data(), a, delta, g, H, e);
+            ASSERT_TRUE(std::isfinite(f));
+            EXPECT_NEAR(f, ElementObjective(ref, X.data(), delta, e), 1e-12 * f);
+            Eigen::VectorXd numericG(dim);
+            Eigen::MatrixXd numericH(dim, dim);
+            for (int k = 0; k < dim; ++k)
             {
-              std::vector<double> Xt = X;
-              Xt[a * dim + k] += t;
-              return Xt;
-            };
-            auto gradientAt = [&](double t)
-            {
-              double gt[3], unused[9];
-              ElementObjectiveNodeDerivatives(ref, moved(t).data(), a, delta, gt, unused);
-              return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(gt, dim));
-            };
-            auto valueAt = [&](double t) { return ElementObjective(ref, moved(t).data(), delta); };
-            // Fourth-order central differences.
-            numericG[k] =
-              (8.0 * (valueAt(h) - valueAt(-h)) - (valueAt(2 * h) - valueAt(-2 * h))) / (12 * h);
-            numericH.col(k) =
-              (8.0 * (gradientAt(h) - gradientAt(-h)) - (gradientAt(2 * h) - gradientAt(-2 * h))) /
-              (12 * h);
+              auto moved = [&](double t)
+              {
+                std::vector<double> Xt = X;
+                Xt[a * dim + k] += t;
+                return Xt;
+              };
+              auto gradientAt = [&](double t)
+              {
+                double gt[3], unused[9];
+                ElementObjectiveNodeDerivatives(ref, moved(t).data(), a, delta, gt, unused, e);
+                return Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(gt, dim));
+              };
+              auto valueAt = [&](double t)
+              { return ElementObjective(ref, moved(t).data(), delta, e); };
+              // Fourth-order central differences.
+              numericG[k] =
+                (8.0 * (valueAt(h) - valueAt(-h)) - (valueAt(2 * h) - valueAt(-2 * h))) / (12 * h);
+              numericH.col(k) = (8.0 * (gradientAt(h) - gradientAt(-h)) -
+                                  (gradientAt(2 * h) - gradientAt(-2 * h))) /
+                                (12 * h);
+            }
+            const Eigen::Map<const Eigen::VectorXd> analyticG(g, dim);
+            const Eigen::Map<
+              const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+              analyticH(H, dim, dim);
+            EXPECT_LE((analyticG - numericG).norm(), 1e-6 * std::max(numericG.norm(), 1e-8))
+              << "node " << a << " gradient " << analyticG.transpose() << " vs "
+              << numericG.transpose();
+            EXPECT_LE((analyticH - numericH).norm(), 1e-6 * std::max(numericH.norm(), 1e-8))
+              << "node " << a << " Hessian\n"
+              << analyticH << "\nvs\n"
+              << numericH;
           }
-          const Eigen::Map<const Eigen::VectorXd> analyticG(g, dim);
-          const Eigen::Map<
-            const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-            analyticH(H, dim, dim);
-          EXPECT_LE((analyticG - numericG).norm(), 1e-6 * std::max(numericG.norm(), 1e-8))
-            << "node " << a << " gradient " << analyticG.transpose() << " vs "
-            << numericG.transpose();
-          EXPECT_LE((analyticH - numericH).norm(), 1e-6 * std::max(numericH.norm(), 1e-8))
-            << "node " << a << " Hessian\n"
-            << analyticH << "\nvs\n"
-            << numericH;
-        }
       }
     }
   }
