@@ -1,5 +1,6 @@
 #include "hcsHierarchicalSmoother.h"
 
+#include "hcsCertificateRule.h"
 #include "hcsCurveBracket.h"
 #include "hcsLocalObjective.h"
 #include "hcsMeshReordering.h"
@@ -8,6 +9,7 @@
 #include "hcsNodeColouring.h"
 #include "hcsNodeSolver.h"
 #include "hcsParallel.h"
+#include "hcsReferenceElement.h"
 #include "hcsRegularization.h"
 #include "hcsSmoothingFrame.h"
 #include "hcsStepGuard.h"
@@ -16,6 +18,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -321,6 +324,9 @@ public:
   }
   /// The delta of the next sweep from the last Evaluate(); returns the value to record.
   double ChooseDelta(const MeshState& state);
+  /// The quadrature of each cell's objective in the next sweep, from the last Evaluate(): the
+  /// certificate's points too for the cells not proved valid (hcsCertificateRule.h).
+  void ChooseCellRules();
   /// Guarded visits keep every cell at or above min(floor, its own quality).
   void SetQualityFloor(double floor) { Rules_.QualityFloor = floor; }
   long long VisitsPerSweep() const { return VisitsPerSweep_; }
@@ -362,6 +368,8 @@ private:
   const SmootherOptions Options_;
   CellStates Cells_;               ///< proved validity and quality of every cell
   std::vector<double> CellDeltas_; ///< automatic delta: per cell, fixed within a sweep
+  std::vector<const ReferenceElement*> CellRules_; ///< objective rule per cell, fixed per sweep
+  std::vector<std::unique_ptr<ReferenceElement>> Witnesses_; ///< rules with a fold's witness
   GuardRules Rules_;
   std::vector<double> Displacements_; ///< per node of the colour being visited
   std::vector<int> Rejections_;       ///< per node of the colour: guard refusals
@@ -701,6 +709,38 @@ double SmootherRun::ChooseDelta(const MeshState& state)
   return relative;
 }
 
+// A cell the certificate does not prove valid may be positive at every point of its default
+// rule: its objective then samples the certificate's points too, and the point where its
+// determinant is smallest when those are all positive, so that it sees the fold the step guard
+// sees. Fixed within a sweep, like the deltas (the sweep's objective is one function).
+void SmootherRun::ChooseCellRules()
+{
+  CellRules_.resize(Cells_.Valid.size());
+  Witnesses_.clear();
+  double X[3 * 8];
+  for (std::size_t c = 0; c < CellRules_.size(); ++c)
+  {
+    const ReferenceElement* standard = Topology_.CellReference[c];
+    if (Cells_.Valid[c] != 0)
+    {
+      CellRules_[c] = standard;
+      continue;
+    }
+    CellRules_[c] = &CertificateReference(standard->Type(), standard->Order());
+    double xi[3];
+    if (Mesh_.Dimension == 3 && standard->Order() == 1)
+    {
+      Objective_.GatherCell(static_cast<long long>(c), -1, nullptr, X);
+      if (FindFoldWitness(*CellRules_[c], X, xi) < std::numeric_limits<double>::infinity())
+      {
+        Witnesses_.push_back(WitnessReference(standard->Type(), xi));
+        CellRules_[c] = Witnesses_.back().get();
+      }
+    }
+  }
+  Objective_.SetCellRules(CellRules_.data());
+}
+
 void SmootherRun::WriteNode(long long n, Stage stage, const NodeSolveResult& solved)
 {
   double* point = Mesh_.Points.data() + 3 * n;
@@ -802,6 +842,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   result.InitialInverted = input.Inverted;
   run.SetQualityFloor(input.MinimumQuality); // 0 when the input has inverted cells
   double delta = run.ChooseDelta(input);
+  run.ChooseCellRules();
   result.History.push_back(MakeRecord(0, run.Evaluate(true), delta, elapsed()));
   auto finish = [&](long long inverted)
   {
@@ -844,6 +885,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     record.SurfaceSeconds = tally.StageSeconds[1];
     record.VolumeSeconds = tally.StageSeconds[2];
     delta = run.ChooseDelta(state);
+    run.ChooseCellRules();
     record.EvaluationSeconds = SecondsSince(evaluation);
     result.History.push_back(record);
     // Line 20 of Algorithm 1, judged on a sweep that visited every node: after an active-set

@@ -83,8 +83,7 @@ double LocalObjective::Value(long long node, const double x[3]) const
       continue;
     }
     GatherCell(cell, Topology_->NodeLocalIndex[slot], y, X);
-    value += ElementObjective(
-      *Topology_->CellReference[static_cast<std::size_t>(cell)], X, CellDelta(cell), Exponent_);
+    value += ElementObjective(CellRule(cell), X, CellDelta(cell), Exponent_);
   }
   return value;
 }
@@ -117,13 +116,7 @@ double LocalObjective::Derivatives(long long node,
     {
       GatherCell(cell, a, y, X);
       value +=
-        ElementObjectiveNodeDerivatives(*Topology_->CellReference[static_cast<std::size_t>(cell)],
-          X,
-          a,
-          CellDelta(cell),
-          ge,
-          he,
-          Exponent_);
+        ElementObjectiveNodeDerivatives(CellRule(cell), X, a, CellDelta(cell), ge, he, Exponent_);
     }
     for (int i = 0; i < d; ++i)
     {
@@ -185,8 +178,7 @@ double LocalObjective::GlobalValue() const
   for (long long c = 0; c < Mesh_->NumberOfCells(); ++c)
   {
     GatherCell(c, -1, nullptr, X);
-    value += ElementObjective(
-      *Topology_->CellReference[static_cast<std::size_t>(c)], X, CellDelta(c), Exponent_);
+    value += ElementObjective(CellRule(c), X, CellDelta(c), Exponent_);
   }
   return value;
 }

@@ -54,6 +54,16 @@ public:
   {
     return CellDeltas_ != nullptr ? CellDeltas_[static_cast<std::size_t>(cell)] : Delta_;
   }
+  /// The reference element (its quadrature rule) each cell's objective is evaluated with:
+  /// NumberOfCells() pointers owned by the caller, or null for the topology's CellReference.
+  /// The smoother gives cells not proved valid the certificate's rule (hcsCertificateRule.h).
+  void SetCellRules(const ReferenceElement* const* rules) { CellRules_ = rules; }
+  /// The reference element of cell `cell`'s objective.
+  const ReferenceElement& CellRule(long long cell) const
+  {
+    const auto c = static_cast<std::size_t>(cell);
+    return CellRules_ != nullptr ? *CellRules_[c] : *Topology_->CellReference[c];
+  }
   /// The power p of the element objective (ElementObjective): 2 is the paper's Eq. 5.
   void SetExponent(double exponent) { Exponent_ = exponent; }
   double Exponent() const { return Exponent_; }
@@ -104,6 +114,7 @@ private:
   int Dimension_;
   double Delta_ = 0.0;
   const double* CellDeltas_ = nullptr;
+  const ReferenceElement* const* CellRules_ = nullptr;
   double Exponent_ = 2.0;
   /// S at the quadrature points of the Lagrange cells (null for a linear mesh): a visit then
   /// costs the cells' quadrature points, not points times nodes (hcsCellJacobianCache.h).

@@ -42,7 +42,7 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
   for (long long k = first; k < last; ++k)
   {
     const long long cell = topology.NodeCells[static_cast<std::size_t>(k)];
-    const ReferenceElement& ref = *topology.CellReference[static_cast<std::size_t>(cell)];
+    const ReferenceElement& ref = objective.CellRule(cell);
     count += ref.NumberOfQuadraturePoints() + ref.NumberOfSamplePoints();
   }
   if (count > InlineTerms)
@@ -58,7 +58,7 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
     const auto slot = static_cast<std::size_t>(k);
     const auto cell = static_cast<std::size_t>(topology.NodeCells[slot]);
     const int a = topology.NodeLocalIndex[slot];
-    const ReferenceElement& ref = *topology.CellReference[cell];
+    const ReferenceElement& ref = objective.CellRule(static_cast<long long>(cell));
     const long long* nodes = mesh.CellConnectivity.data() + mesh.CellOffsets[cell];
     // Each cell keeps its own delta (the scale-free regularization: delta per cell).
     const double delta = objective.CellDelta(static_cast<long long>(cell));

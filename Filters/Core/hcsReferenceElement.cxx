@@ -255,7 +255,26 @@ void ReferenceElement::EvaluateShapeFunctions(const double* xi, double* N, doubl
   }
 }
 
+namespace
+{
+// The rule of ReferenceElement(type, order); empty when the family has no such order (the
+// constructor then says so).
+QuadratureRule StandardRule(ElementType type, int order)
+{
+  if (LagrangeNodeCount(type, order) == 0)
+  {
+    return {};
+  }
+  return order == 1 ? DefaultQuadrature(type) : LagrangeQuadrature(type, order);
+}
+} // namespace
+
 ReferenceElement::ReferenceElement(ElementType type, int order)
+  : ReferenceElement(type, order, StandardRule(type, order))
+{
+}
+
+ReferenceElement::ReferenceElement(ElementType type, int order, const QuadratureRule& rule)
   : Type_(type)
   , Order_(order)
   , Dimension_(ElementDimension(type))
@@ -268,11 +287,9 @@ ReferenceElement::ReferenceElement(ElementType type, int order)
   }
   const int dim = Dimension_;
   const int nodes = NumberOfNodes_;
-  QuadratureRule rule;
   if (order == 1)
   {
     MasterNodes_ = MasterNodeCoordinates(type);
-    rule = DefaultQuadrature(type);
   }
   else
   {
@@ -282,7 +299,6 @@ ReferenceElement::ReferenceElement(ElementType type, int order)
     {
       Basis_->MasterNode(n, &MasterNodes_[static_cast<std::size_t>(n * dim)]);
     }
-    rule = LagrangeQuadrature(type, order);
   }
   NumberOfQuadraturePoints_ = rule.NumberOfPoints();
   QuadraturePoints_ = rule.Points;

@@ -55,6 +55,7 @@ struct CornerFrame
 };
 
 class LagrangeBasis;
+struct QuadratureRule;
 
 class ReferenceElement
 {
@@ -149,6 +150,10 @@ public:
 
   /// Builds a reference element from scratch (Get() caches one per type and order).
   explicit ReferenceElement(ElementType type, int order = 1);
+  /// The same element with another quadrature rule (master coordinates, weights summing to the
+  /// master measure); the rule must integrate the ideal element's |det D(phi_I)| exactly, since
+  /// it scales the ideal to unit measure (hcsCertificateRule.h builds one).
+  ReferenceElement(ElementType type, int order, const QuadratureRule& rule);
   ~ReferenceElement();
   ReferenceElement(ReferenceElement&&) noexcept;
   ReferenceElement(const ReferenceElement&) = delete;

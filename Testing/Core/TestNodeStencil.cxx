@@ -5,6 +5,7 @@
 // path), with a negligible, a large and no regularization, and inverted trial points.
 #include "TestHierarchicalSmootherGeometry.h"
 
+#include "hcsCertificateRule.h"
 #include "hcsLocalObjective.h"
 #include "hcsNodeStencil.h"
 #include "hcsPlanarFrame.h"
@@ -295,3 +296,53 @@ TEST(NodeStencil, ManyTermsUseTheOverflowStorage)
 }
 
 } // namespace
+
+// Cells evaluated with another rule (the certificate's, hcsCertificateRule.h): the stencil
+// follows the objective's per-cell rules, and its derivatives match finite differences.
+TEST(NodeStencil, FollowsTheObjectivesCellRules)
+{
+  std::mt19937 rng(5);
+  const int n = 2;
+  hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(n);
+  std::uniform_real_distribution<double> jitter(-0.25 / n, 0.25 / n);
+  for (double& x : mesh.Points)
+  {
+    x += jitter(rng);
+  }
+  Problem p(std::move(mesh), 1e-3 / (n * n * n));
+  std::vector<const hcs::ReferenceElement*> rules(static_cast<std::size_t>(p.Mesh.NumberOfCells()),
+    &hcs::CertificateReference(hcs::ElementType::Hexahedron));
+  const double xi[3] = { 0.9, 0.3, 0.0 };
+  const auto witness = hcs::WitnessReference(hcs::ElementType::Hexahedron, xi);
+  rules[0] = witness.get();
+  p.Objective->SetCellRules(rules.data());
+  const long long node = (1LL * (n + 1) + 1) * (n + 1) + 1; // the centre: 8 cells
+  const double* x0 = p.Mesh.Points.data() + 3 * node;
+  const hcs::NodeStencil stencil(*p.Objective, node, x0);
+  EXPECT_EQ(stencil.NumberOfTerms(), 7 * 35 + 36);
+  const double x[3] = { x0[0] + 0.03, x0[1] - 0.02, x0[2] + 0.01 };
+  const double value = p.Objective->Value(node, x);
+  EXPECT_NEAR(stencil.Value(x), value, 1e-12 * value);
+  p.Objective->SetCellRules(nullptr);
+  EXPECT_GT(std::abs(p.Objective->Value(node, x) - value), 1e-9 * value); // the rules matter
+  p.Objective->SetCellRules(rules.data());
+  double g[3], H[9];
+  stencil.Derivatives(x, g, H);
+  const double h = 1e-6;
+  for (int i = 0; i < 3; ++i)
+  {
+    double xp[3] = { x[0], x[1], x[2] };
+    double xm[3] = { x[0], x[1], x[2] };
+    xp[i] += h;
+    xm[i] -= h;
+    EXPECT_NEAR(
+      g[i], (stencil.Value(xp) - stencil.Value(xm)) / (2 * h), 1e-6 * (1 + std::abs(g[i])));
+    double gp[3], gm[3], unused[9];
+    stencil.Derivatives(xp, gp, unused);
+    stencil.Derivatives(xm, gm, unused);
+    for (int j = 0; j < 3; ++j)
+    {
+      EXPECT_NEAR(H[3 * i + j], (gp[j] - gm[j]) / (2 * h), 1e-5 * (1 + std::abs(H[3 * i + j])));
+    }
+  }
+}

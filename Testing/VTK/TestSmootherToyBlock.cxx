@@ -58,3 +58,37 @@ TEST(SmootherToyBlock, LinearHexMeshUntangledOnItsCurvedFaces)
   EXPECT_TRUE(GridSnapshot(input) == inputBefore) << "the filter modified its input";
 }
 } // namespace
+
+// A stall of issue 8 (Testing/Data/stall/README.md): the toy block randomized at 1.2 element
+// sizes. The smoother used to stop with 2 hexahedra inverted along an edge, positive at every
+// point its objective sampled; with the certificate's points in the objective of the cells the
+// certificate refuses (hcsCertificateRule.h), the block comes back untangled.
+TEST(SmootherToyBlock, RandomizedStallIsUntangled)
+{
+  const std::string step = DataPath("toy_block.step");
+  auto input = ReadMesh(std::string(HCS_TESTING_DATA_DIR) + "/stall/toy_block_s1_a1.2.msh", step);
+  ASSERT_TRUE(input);
+  const OCCTReference reference(step);
+  ASSERT_TRUE(reference.IsLoaded());
+  const SmoothingRun run = Smooth(input, step, false);
+  ASSERT_TRUE(run.Ok) << run.LastError;
+  const QualitySummary before = Summarize(WithQuality(input));
+  const QualitySummary after = Summarize(run.Grid);
+  PrintTableHeader("toy block randomized at 1.2 element sizes, seed 1");
+  PrintTableRow("input", before);
+  PrintTableRow("hierarchical", after, run.Seconds);
+  EXPECT_GT(before.Inverted, 50);
+  EXPECT_EQ(after.Inverted, 0);
+  // Independent of the certificate: Verdict-like corner Jacobians agree there is no fold left.
+  EXPECT_EQ(CountInvertedByCornerJacobians(run.Grid), 0);
+  EXPECT_GT(after.Minimum, 0.3);
+  for (const std::string& violation : OutputContractViolations(input, run))
+  {
+    ADD_FAILURE() << violation;
+  }
+  for (const std::string& violation :
+    CADPlacementViolations(reference, run.Grid, 1e-9 * reference.ModelSize(), false))
+  {
+    ADD_FAILURE() << violation;
+  }
+}
