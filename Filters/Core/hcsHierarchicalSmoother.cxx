@@ -1,5 +1,6 @@
 #include "hcsHierarchicalSmoother.h"
 
+#include "hcsBoundaryClassification.h"
 #include "hcsCertificateRule.h"
 #include "hcsCurveBracket.h"
 #include "hcsLocalObjective.h"
@@ -818,6 +819,10 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
 
   SmootherResult result;
   result.Message = ValidateSmoothingMesh(mesh);
+  if (result.Message.empty())
+  {
+    result.Message = CheckBoundaryClassification(mesh);
+  }
   if (result.Message.empty())
   {
     result.Message = CheckOptions(Options_);

@@ -51,7 +51,9 @@ smoother.UpdatePipeline()
 assert errors, "no error was reported for missing classification arrays"
 print("missing classification arrays rejected with", len(errors), "error event(s)")
 
-# Classified as interior nodes of the box's solid: the filter runs and adds its arrays.
+# Classified as interior nodes of the box's solid: the nodes of a lone tetrahedron are on the
+# boundary of the mesh, an error naming the first one; as ghost points (frozen: the boundary of
+# a piece, not of the mesh) they are accepted, and the filter runs and adds its arrays.
 from vtkmodules.vtkCommonCore import vtkIntArray  # noqa: E402
 for name, value in (("CADEntityDimension", 3), ("CADEntityTag", 1)):
     array = vtkIntArray()
@@ -64,6 +66,29 @@ producer.MarkModified(producer)
 # The array selections were initialised when the input had no arrays: choose them now.
 smoother.CADEntityDimension = ["POINTS", "CADEntityDimension"]
 smoother.CADEntityTag = ["POINTS", "CADEntityTag"]
+messages = []
+
+
+def keep_message(caller, event, text):
+    messages.append(text)
+
+
+keep_message.CallDataType = "string0"
+errors.clear()
+algorithm.AddObserver(vtkCommand.ErrorEvent, keep_message)
+smoother.UpdatePipeline()
+assert errors, "no error for boundary nodes classified as interior"
+assert any("node 0 is classified as interior" in m for m in messages), messages
+print("interior-classified boundary nodes rejected:", messages[-1][:80])
+from vtkmodules.vtkCommonCore import vtkUnsignedCharArray  # noqa: E402
+from vtkmodules.vtkCommonDataModel import vtkDataSetAttributes  # noqa: E402
+ghosts = vtkUnsignedCharArray()
+ghosts.SetName(vtkDataSetAttributes.GhostArrayName())
+for _ in range(4):
+    ghosts.InsertNextValue(vtkDataSetAttributes.DUPLICATEPOINT)
+grid.GetPointData().AddArray(ghosts)
+grid.Modified()
+producer.MarkModified(producer)
 errors.clear()
 smoother.UpdatePipeline()
 output = servermanager.Fetch(smoother)

@@ -642,3 +642,24 @@ TEST(HierarchicalCADSmootherBehaviour, CellsWithPointIdsOutsideTheGridAreAnError
   EXPECT_TRUE(run.Errors->Contains("point ids outside"))
     << (run.Errors->Messages.empty() ? "" : run.Errors->Messages.front());
 }
+
+// A boundary node classified as interior would leave the CAD model: an error naming the point,
+// before any sweep (hcsBoundaryClassification.h). fig1 is a planar mesh, whose interior is
+// dimension 2: a curve node marked 2 lies on a boundary edge.
+TEST(HierarchicalCADSmootherBehaviour, BoundaryNodeClassifiedInteriorIsAnError)
+{
+  auto input = ReadFig1();
+  const vtkIdType node = FirstNodeOfDimension(input, 1);
+  const vtkIdType face = FirstNodeOfDimension(input, 2);
+  input->GetPointData()->GetArray("CADEntityDimension")->SetTuple1(node, 2);
+  input->GetPointData()
+    ->GetArray("CADEntityTag")
+    ->SetTuple1(node, input->GetPointData()->GetArray("CADEntityTag")->GetTuple1(face));
+  // On the face's surface indeed (its boundary curve is): only the parameters need projecting.
+  SmootherRun run;
+  Smooth(input, run, [](vtkHierarchicalCADSmoother* s) { s->ReprojectInvalidParametersOn(); });
+  EXPECT_FALSE(run.Ok);
+  ASSERT_FALSE(run.Errors->Messages.empty());
+  EXPECT_TRUE(run.Errors->Contains("node " + std::to_string(node) + " is classified as interior"))
+    << run.Errors->Messages.front();
+}

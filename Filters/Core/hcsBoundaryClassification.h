@@ -1,0 +1,27 @@
+// Is every node on the boundary of the mesh classified on the CAD model's boundary?
+//
+// Why: a node of the mesh boundary (a node of a face that belongs to one volume cell only, or
+// of an edge that belongs to one cell of a planar 2D mesh) lies on the geometry's boundary, so
+// it must be a CAD vertex, curve or surface node. Classified as interior (dimension 3, or 2 in
+// a planar mesh) it would move freely in space and leave the CAD surface (a cylinder's surface
+// node marked interior ended at radius 1.044 instead of 1), silently. That is an input error,
+// reported before the run with the node's index.
+//
+// Frozen nodes (ghost nodes of a distributed piece, pinned nodes) are exempt: the boundary of a
+// piece is not the boundary of the mesh, and they never move.
+#pragma once
+
+#include "hcsSmoothingMesh.h"
+
+#include <string>
+
+namespace hcs
+{
+
+/// Empty when every unfrozen node on a boundary face (volume mesh) or boundary edge (planar
+/// mesh) has a dimension below the mesh's; otherwise one line naming the first such node, one
+/// of its boundary faces' cell and how many nodes are affected. The mesh must pass
+/// ValidateSmoothingMesh. Cost: one sort of the cells' faces.
+std::string CheckBoundaryClassification(const SmoothingMesh& mesh);
+
+} // namespace hcs

@@ -1,0 +1,90 @@
+// A node on the boundary of the mesh classified as interior is an input error named before the
+// run (hcsBoundaryClassification.h), for volume meshes (boundary faces) and planar meshes
+// (boundary edges); frozen nodes are exempt; correctly classified meshes pass.
+#include "TestHierarchicalSmootherGeometry.h"
+
+#include "hcsBoundaryClassification.h"
+#include "hcsHierarchicalSmoother.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace
+{
+
+// The first node of dimension `from` whose index is at least `start`.
+long long NodeOfDimension(const hcs::SmoothingMesh& mesh, int from, long long start = 0)
+{
+  for (long long n = start; n < mesh.NumberOfNodes(); ++n)
+  {
+    if (mesh.NodeDimension[static_cast<std::size_t>(n)] == from)
+    {
+      return n;
+    }
+  }
+  return -1;
+}
+
+TEST(BoundaryClassification, ClassifiedMeshesPass)
+{
+  EXPECT_EQ(hcs::CheckBoundaryClassification(hcs_test::MakeCubeMesh(3)), "");
+  EXPECT_EQ(hcs::CheckBoundaryClassification(hcs_test::MakeCubeMesh(3, true)), "");
+  EXPECT_EQ(hcs::CheckBoundaryClassification(hcs_test::MakeSquareQuadMesh(4)), "");
+}
+
+TEST(BoundaryClassification, SurfaceNodeMarkedInteriorIsNamed)
+{
+  for (bool tetrahedra : { false, true })
+  {
+    hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(3, tetrahedra);
+    const long long node = NodeOfDimension(mesh, 2);
+    ASSERT_GE(node, 0);
+    mesh.NodeDimension[static_cast<std::size_t>(node)] = 3;
+    const std::string message = hcs::CheckBoundaryClassification(mesh);
+    EXPECT_NE(message.find("node " + std::to_string(node) + " is classified as interior"),
+      std::string::npos)
+      << message;
+    EXPECT_NE(message.find("(1 such node)"), std::string::npos) << message;
+    // The smoother refuses the mesh with that message, before any sweep.
+    const hcs_test::AnalyticModel model = hcs_test::MakeUnitCubeModel();
+    const hcs::SmootherResult result = hcs::HierarchicalSmoother(&model, {}).Run(mesh);
+    EXPECT_TRUE(result.History.empty());
+    EXPECT_EQ(result.Message, message);
+    // Frozen (a ghost node of a piece, a pinned node): exempt.
+    mesh.Frozen.assign(static_cast<std::size_t>(mesh.NumberOfNodes()), 0);
+    mesh.Frozen[static_cast<std::size_t>(node)] = 1;
+    EXPECT_EQ(hcs::CheckBoundaryClassification(mesh), "");
+  }
+}
+
+TEST(BoundaryClassification, CurveAndVertexNodesMarkedInteriorAreCounted)
+{
+  hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(2);
+  const long long curve = NodeOfDimension(mesh, 1);
+  const long long vertex = NodeOfDimension(mesh, 0);
+  ASSERT_GE(curve, 0);
+  ASSERT_GE(vertex, 0);
+  mesh.NodeDimension[static_cast<std::size_t>(curve)] = 3;
+  mesh.NodeDimension[static_cast<std::size_t>(vertex)] = 3;
+  const std::string message = hcs::CheckBoundaryClassification(mesh);
+  EXPECT_NE(
+    message.find("node " + std::to_string(std::min(curve, vertex)) + " "), std::string::npos)
+    << message;
+  EXPECT_NE(message.find("(2 such nodes)"), std::string::npos) << message;
+}
+
+TEST(BoundaryClassification, PlanarMeshBoundaryNodeMarkedInteriorIsNamed)
+{
+  hcs::SmoothingMesh mesh = hcs_test::MakeSquareQuadMesh(3);
+  const long long node = NodeOfDimension(mesh, 1);
+  ASSERT_GE(node, 0);
+  mesh.NodeDimension[static_cast<std::size_t>(node)] = 2; // the interior of a planar mesh
+  const std::string message = hcs::CheckBoundaryClassification(mesh);
+  EXPECT_NE(
+    message.find("node " + std::to_string(node) + " is classified as interior"), std::string::npos)
+    << message;
+  EXPECT_NE(message.find("an edge of cell"), std::string::npos) << message;
+}
+
+} // namespace
