@@ -519,6 +519,15 @@ def run_chunk(args, seeds, chunk):
     with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
         for part in pool.map(lambda b: run_batch(command, b, args.timeout, env), batches):
             results.update(part)
+    # A child runs many mutants: a heap corrupted by one may only crash a later one. Every crash
+    # is run again alone in a fresh child; one that does not crash alone is kept as a crash but
+    # marked, and its predecessors in the batch are the suspects.
+    for item in items:
+        outcome, message = results[item[0]]
+        if outcome.startswith("crash"):
+            alone = run_batch(command, [item], args.timeout, env)[item[0]][0]
+            if not alone.startswith("crash"):
+                results[item[0]] = (outcome + ":not-alone", message)
     return results, made
 
 

@@ -40,12 +40,14 @@ std::vector<std::string> SplitTabs(const std::string& line)
   return fields;
 }
 
-/// In the child: stderr to the file, stdout to /dev/null, the memory limit, then hcsmooth.
+/// In the child: stdin from /dev/null (the server's own input stays the server's: a child
+/// exiting would otherwise move the offset of a seekable stdin it shares), stderr to the file,
+/// stdout to /dev/null, the memory limit, then hcsmooth.
 [[noreturn]] void RunChild(const std::vector<std::string>& fields)
 {
   const int errors = open(fields[0].c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  const int null = open("/dev/null", O_WRONLY);
-  if (errors < 0 || null < 0 || dup2(errors, 2) < 0 || dup2(null, 1) < 0)
+  const int null = open("/dev/null", O_RDWR);
+  if (errors < 0 || null < 0 || dup2(null, 0) < 0 || dup2(errors, 2) < 0 || dup2(null, 1) < 0)
   {
     _exit(120);
   }
