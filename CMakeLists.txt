@@ -26,6 +26,17 @@ option(HCS_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" ON)
 # Core-only builds need nothing but Eigen and GoogleTest: quick iteration on Filters/Core.
 option(HCS_CORE_ONLY "Build only Filters/Core and its tests" OFF)
 
+# Sanitizer builds (Scripts/sanitize, Scripts/tsan; see Documentation/robustness.md): every
+# target of the project is compiled and linked with -fsanitize=<HCS_SANITIZE>, e.g.
+# "address,undefined" or "thread". Any report is fatal (-fno-sanitize-recover=all); the test
+# executables carry their sanitizer options (Testing/Sanitizers).
+set(HCS_SANITIZE "" CACHE STRING "Sanitizers to build with (address,undefined or thread), or empty")
+if(HCS_SANITIZE)
+  add_compile_options(-fsanitize=${HCS_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=${HCS_SANITIZE})
+endif()
+
 # Warnings apply to the project's own code only (targets add this interface library).
 add_library(hcs_warnings INTERFACE)
 target_compile_options(hcs_warnings INTERFACE -Wall -Wextra -Wshadow)

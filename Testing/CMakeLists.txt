@@ -13,6 +13,12 @@ set(hcs_data_dir "${PROJECT_SOURCE_DIR}/Data")
 set(hcs_test_output_dir "${CMAKE_BINARY_DIR}/Testing/Temporary")
 file(MAKE_DIRECTORY "${hcs_test_output_dir}")
 
+# The label `fast`: the C++ tests of Core, CAD and VTK that need neither pvpython nor a GUI,
+# except the whole-model smoother regressions below (minutes each); the sanitizer build
+# (Scripts/sanitize) builds only these (target hcs_fast_tests) and runs `ctest -L fast`.
+set(hcs_slow_gtests TestSmootherGear TestSmootherPropeller)
+add_custom_target(hcs_fast_tests)
+
 function(hcs_add_gtests folder)
   file(GLOB tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/Test*.cxx")
   foreach(source IN LISTS tests)
@@ -22,8 +28,24 @@ function(hcs_add_gtests folder)
     target_compile_definitions(${name} PRIVATE
       HCS_DATA_DIR="${hcs_data_dir}" HCS_TEST_OUTPUT_DIR="${hcs_test_output_dir}"
       HCS_TESTING_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/Data")
+    if(HCS_SANITIZE)
+      target_sources(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Sanitizers/hcsSanitizerOptions.cxx")
+      target_compile_definitions(${name} PRIVATE
+        HCS_LSAN_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Sanitizers/lsan.supp"
+        HCS_TSAN_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/Sanitizers/tsan.supp")
+    endif()
     gtest_discover_tests(${name} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
       PROPERTIES LABELS ${folder})
+    if(NOT name IN_LIST hcs_slow_gtests)
+      add_dependencies(hcs_fast_tests ${name})
+      # gtest_discover_tests (CMake 3.25) writes a list-valued property unquoted: LABELS "A;B"
+      # would become LABELS A plus a property B. The second label is set by a script CTest runs
+      # after the discovered tests are defined (their names are in ${name}_TESTS).
+      set(label_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_fast_label.cmake")
+      file(WRITE "${label_script}" "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} "
+        "PROPERTIES LABELS \"${folder};fast\")\nendif()\n")
+      set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_script}")
+    endif()
   endforeach()
 endfunction()
 
