@@ -26,7 +26,7 @@ option(HCS_BUILD_PARAVIEW_PLUGIN "Build the ParaView plugin" ON)
 # Core-only builds need nothing but Eigen and GoogleTest: quick iteration on Filters/Core.
 option(HCS_CORE_ONLY "Build only Filters/Core and its tests" OFF)
 
-# Sanitizer builds (Scripts/sanitize, Scripts/tsan; see Documentation/robustness.md): every
+# Sanitizer builds (Scripts/sanitize; see Documentation/robustness.md): every
 # target of the project is compiled and linked with -fsanitize=<HCS_SANITIZE>, e.g.
 # "address,undefined" or "thread". Any report is fatal (-fno-sanitize-recover=all); the test
 # executables carry their sanitizer options (Testing/Sanitizers).

@@ -14,9 +14,10 @@ set(hcs_test_output_dir "${CMAKE_BINARY_DIR}/Testing/Temporary")
 file(MAKE_DIRECTORY "${hcs_test_output_dir}")
 
 # The label `fast`: the C++ tests of Core, CAD and VTK that need neither pvpython nor a GUI,
-# except the whole-model smoother regressions below (minutes each); the sanitizer build
+# except the whole-model smoother regressions and the tangled high-order meshes below (minutes
+# each, in Release); the sanitizer build
 # (Scripts/sanitize) builds only these (target hcs_fast_tests) and runs `ctest -L fast`.
-set(hcs_slow_gtests TestSmootherGear TestSmootherPropeller)
+set(hcs_slow_gtests TestSmootherGear TestSmootherPropeller TestHierarchicalSmootherLagrange)
 add_custom_target(hcs_fast_tests)
 
 function(hcs_add_gtests folder)
