@@ -1,5 +1,5 @@
 """Mesh families of the stress campaign (Testing/Stress/stress_campaign.py, results in
-Documentation/robustness.md): small valid meshes of hard geometries, which the campaign then
+Documentation/stress-campaign.md): small valid meshes of hard geometries, which the campaign then
 randomizes (Data/Scripts/hcs_randomize.py) and smooths.
 
   graded     graded_tet       box with a tiny spherical cavity, tet sizes 1e-4 .. 1 (ratio 1e4)
@@ -13,6 +13,9 @@ randomizes (Data/Scripts/hcs_randomize.py) and smooths.
   poles      sphere_tet       full sphere (two poles, seam)
              hemisphere_hex   hemisphere, hexes by subdividing tets (the pole inside the dome)
   bspline    bspline_slab_tet slab between two B-spline patches with a hole (trimmed B-spline faces)
+  loft       loft_hex         the lofted block of issue 8: B-spline sides with an overhang, planes
+                              trimmed by splines; 13 x 4 x 2 transfinite hexes (some inverted)
+             loft_tet         the same solid with tets
   mixed      mixed            hexes | tets | prisms in three glued boxes (BREP: the STEP writer
                               unglues the shared faces)
 
@@ -186,6 +189,37 @@ def bspline_slab_geometry():
     occ.cut(volume, [(3, occ.addCylinder(2.1, 1.4, -3, 0, 0, 6, 0.6))])
 
 
+def loft_geometry():
+    """A loft through three four-edge sections (a spline bottom, an overhanging spline top that
+    changes from section to section): four B-spline side faces and two planes trimmed by
+    splines, the lofted block of issue 8. Only the solid and its boundary are kept."""
+    wires = []
+    for j in range(3):
+        y, s = 0.5 * j, (1.15 if j == 1 else 1.0)
+        p0, p1 = occ.addPoint(0, y, 0), occ.addPoint(2 * s, y, 0)
+        p2, p3 = occ.addPoint(2 * s, y, 0.6), occ.addPoint(0, y, 0.6)
+        top = [p2] + [occ.addPoint(x * s, y, z + 0.1 * j) for x, z in
+                      ((1.6, 0.65), (1.0, 0.8), (1.2, 1.1), (0.75, 1.2), (0.5, 0.8), (0.2, 0.65))]
+        middle = occ.addPoint(s, y, -0.1 - 0.05 * j)
+        wires.append(occ.addWire([occ.addSpline([p0, middle, p1]), occ.addLine(p1, p2),
+                                  occ.addSpline(top + [p3]), occ.addLine(p3, p0)]))
+    loft = occ.addThruSections(wires, makeSolid=True, makeRuled=False)
+    occ.synchronize()
+    keep, frontier = set(loft), [e for e in loft if e[0] == 3]
+    while frontier:
+        boundary = gmsh.model.getBoundary(frontier, combined=False, oriented=False)
+        frontier = [(d, abs(t)) for d, t in boundary if (d, abs(t)) not in keep and d > 0]
+        keep.update((d, abs(t)) for d, t in boundary)
+    occ.remove([e for d in (2, 1, 0) for e in gmsh.model.getEntities(d) if e not in keep])
+
+
+def loft_hex_mesh():
+    # The block of issue 8: 13 x 4 x 2 transfinite hexes, some inverted under the overhang.
+    transfinite_curves((13, 4, 2))
+    transfinite_all()
+    gmsh.model.mesh.generate(3)
+
+
 def mixed_geometry():
     boxes = [occ.addBox(x, 0, 0, 1, 1, 1) for x in (0, 1, 2)]
     occ.fragment([(3, boxes[0])], [(3, boxes[1]), (3, boxes[2])])
@@ -226,6 +260,8 @@ CASES = [
     ("sphere_tet", "poles", lambda: occ.addSphere(0, 0, 0, 1), sized_mesh(0.2), "step"),
     ("hemisphere_hex", "poles", hemisphere_geometry, hemisphere_mesh, "step"),
     ("bspline_slab_tet", "bspline", bspline_slab_geometry, sized_mesh(0.22), "step"),
+    ("loft_hex", "loft", loft_geometry, loft_hex_mesh, "step"),
+    ("loft_tet", "loft", loft_geometry, sized_mesh(0.12), "step"),
     ("mixed", "mixed", mixed_geometry, mixed_mesh, "brep"),
 ]
 

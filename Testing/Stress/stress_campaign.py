@@ -1,13 +1,13 @@
 """The stress campaign of issue 8: randomized tangles of many mesh families, smoothed by hcsmooth,
-with the results table of Documentation/robustness.md. A benchmark, not a test: it prints and
+with the results table of Documentation/stress-campaign.md. A benchmark, not a test: it prints and
 writes a report, and its exit status says only whether it ran.
 
   Scripts/stress_campaign [--quick] [--jobs N] [--work DIR] [--resume] [--hcsmooth PATH]
 
 Cases: every base mesh (the small meshes of Data/, the families of
-Data/Scripts/make_stress_meshes.py, the lofted block of Data/Scripts/make_loft_block.py when it
-exists) smoothed as it is, and randomized (Data/Scripts/hcs_randomize.py) with several seeds at
-amplitudes 0.5 .. 2.0 local element sizes. Each case is one `hcsmooth IN --cad CAD -o OUT.vtu
+Data/Scripts/make_stress_meshes.py, among them the lofted block of issue 8) smoothed as it is,
+and randomized (Data/Scripts/hcs_randomize.py) with several seeds at amplitudes 0.5 .. 2.0 local
+element sizes. Each case is one `hcsmooth IN --cad CAD -o OUT.vtu
 --threads 1` run (jobs in parallel); the input statistics come from hcsmooth's table, the output
 ones from the quality filter's AllCellsQualityStatistics and Inverted array in OUT.vtu.
 
@@ -48,14 +48,16 @@ DATA_BASES = [
     ("gear_half_randomized", "data", "gear_half.step", "gear_half_randomized.msh", 0),
 ]
 FULL_ONLY = {"gear_half", "gear_half_randomized"}
+SLOW_BASES = FULL_ONLY | {"toy_arch_p4", "toy_block_p4"}
 # Seeds of the generated families by size (a few thousand cells at most).
-GENERATED_SEEDS = {"graded_tet": 8, "shell_sphere_tet": 8, "torus_tet": 8, "hemisphere_hex": 8,
-                   "bspline_slab_tet": 8, "layer_prism": 8}
+# 8 seeds each; the slowest (graded_hex: ~15 s per case, 100 sweeps un-grading it) gets 4.
+GENERATED_SEEDS = {"graded_hex": 4}
+GENERATED_DEFAULT_SEEDS = 8
 DEFAULT_SEEDS = 10
 QUICK_SEEDS = 2
 QUICK_BASES = {"tiny_box_tet", "fig1_face", "toy_block", "graded_tet", "layer_hex",
                "layer_prism", "shell_cyl_hex", "cylinder_tet", "sphere_tet", "bspline_slab_tet",
-               "mixed", "loft_block"}
+               "mixed", "loft_hex"}
 
 
 def log(*args):
@@ -81,31 +83,17 @@ def generate_families(work):
     bases = []
     for m in json.load(open(manifest)):
         bases.append((m["name"], m["family"], os.path.join(out, m["cad"]),
-                      os.path.join(out, m["msh"]), GENERATED_SEEDS.get(m["name"], DEFAULT_SEEDS)))
-    loft = os.path.join(SCRIPTS, "make_loft_block.py")
-    if os.path.exists(loft):
-        bases += loft_bases(work, loft)
+                      os.path.join(out, m["msh"]), GENERATED_SEEDS.get(m["name"], GENERATED_DEFAULT_SEEDS)))
     return bases
-
-
-def loft_bases(work, script):
-    """The lofted block of issue 8 (Data/Scripts/make_loft_block.py), written into the work
-    folder. The script's command line is the one it documents (--output-dir)."""
-    out = os.path.join(work, "loft")
-    os.makedirs(out, exist_ok=True)
-    step, msh = os.path.join(out, "loft_block.step"), os.path.join(out, "loft_block.msh")
-    if not os.path.exists(msh) or os.path.getmtime(msh) < os.path.getmtime(script):
-        r = run([PYTHON, script, "--output-dir", out])
-        if r.returncode != 0 or not os.path.exists(msh):
-            log("make_loft_block.py did not write %s (skipped):\n%s" % (msh, r.stderr[-1000:]))
-            return []
-    return [("loft_block", "loft", step, msh, DEFAULT_SEEDS)]
 
 
 def case_list(work, quick):
     bases = [(n, f, os.path.join(DATA, c), os.path.join(DATA, m), s)
              for n, f, c, m, s in DATA_BASES if not (quick and n in FULL_ONLY)]
     bases += generate_families(work)
+    # The slow cases last (the gear's 16k hexes, the order-4 meshes): a run cut short still
+    # covers every family.
+    bases.sort(key=lambda b: b[0] in SLOW_BASES)
     if quick:
         bases = [b for b in bases if b[0] in QUICK_BASES]
     amplitudes = QUICK_AMPLITUDES if quick else AMPLITUDES
@@ -246,11 +234,17 @@ def run_case(case, hcsmooth, work, timeout):
             result["status"], result["detail"] = "error", "output unreadable: %s" % e
     if result["status"] != "ok" and not result.get("detail"):
         result["detail"] = error_lines(stderr if isinstance(stderr, str) else stderr.decode())
-    if result["status"] == "error" and "cannot run on this mesh" in result.get("detail", ""):
+    if result["status"] == "error" and unsupported(result.get("detail", "")):
         # A documented refusal (e.g. high-order cells before the smoother supports them), with a
         # clear message: not a crash; reported, not counted against the targets.
         result["status"] = "unsupported"
     return result
+
+
+def unsupported(detail):
+    """A documented refusal of the smoother (not an input error such as a boundary node
+    classified as interior, which counts as an error of the case)."""
+    return "cannot run on this mesh" in detail and "classified as interior" not in detail
 
 
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
@@ -436,7 +430,7 @@ def main():
     if args.report_only:
         for line in open(results_path):
             r = json.loads(line)
-            if r["status"] == "error" and "cannot run on this mesh" in r.get("detail", ""):
+            if r["status"] == "error" and unsupported(r.get("detail", "")):
                 r["status"] = "unsupported"
             done[r["id"]] = r
     todo = [] if args.report_only else [c for c in cases if c["id"] not in done]
