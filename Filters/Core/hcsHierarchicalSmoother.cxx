@@ -3,6 +3,7 @@
 #include "hcsBoundaryClassification.h"
 #include "hcsCertificateRule.h"
 #include "hcsCurveBracket.h"
+#include "hcsGlobalColouring.h"
 #include "hcsLocalObjective.h"
 #include "hcsMeshReordering.h"
 #include "hcsMeshState.h"
@@ -10,6 +11,7 @@
 #include "hcsNodeColouring.h"
 #include "hcsNodeSolver.h"
 #include "hcsParallel.h"
+#include "hcsPieceExchange.h"
 #include "hcsReferenceElement.h"
 #include "hcsRegularization.h"
 #include "hcsSmoothingFrame.h"
@@ -53,7 +55,8 @@ enum class Stage
 };
 
 // The node sets of Algorithm 1: edge nodes E, face nodes F, interior (volume) nodes V, each in
-// index order. Frozen nodes, vertices and the nodes of disabled stages are in none.
+// index order. Frozen nodes, vertices, the nodes of disabled stages and, on a piece of a
+// distributed mesh, the copies of other pieces' nodes are in none.
 struct StageNodes
 {
   std::vector<long long> Curve;
@@ -62,13 +65,15 @@ struct StageNodes
   bool NeedGeometry() const { return !Curve.empty() || !Surface.empty(); }
 };
 
-StageNodes CollectStageNodes(const SmoothingMesh& mesh, const SmootherOptions& options)
+StageNodes CollectStageNodes(const SmoothingMesh& mesh,
+  const SmootherOptions& options,
+  const MeshPiece* piece)
 {
   StageNodes nodes;
   const bool planar = mesh.Dimension == 2;
   for (long long n = 0; n < mesh.NumberOfNodes(); ++n)
   {
-    if (mesh.IsFrozen(n))
+    if (mesh.IsFrozen(n) || (piece && !piece->OwnsNode(n)))
     {
       continue;
     }
@@ -212,14 +217,16 @@ struct EntityRanges
   }
 };
 
-// One stage of a sweep: its kind and its nodes, colour by colour (ColourIndependentNodes).
+// One stage of a sweep: its kind and its nodes, colour by colour (ColourStage).
 struct StageSchedule
 {
   Stage Kind = Stage::Volume;
   std::vector<std::vector<long long>> Colours;
+  std::vector<long long> GlobalSizes; ///< nodes of each colour over all pieces
 };
 
-// What a sweep measured: the convergence test and the history read it.
+// What a sweep measured: the convergence test and the history read it. On a piece of a
+// distributed mesh, the piece's own figures until Run merges them.
 struct SweepTally
 {
   double MaximumDisplacement = 0.0;
@@ -227,6 +234,7 @@ struct SweepTally
   long long Moved = 0;
   long long Rejected = 0;
   double StageSeconds[3] = { 0.0, 0.0, 0.0 }; ///< curve, surface, interior
+  long long ScheduledVisits = 0; ///< of the colours done so far, over all pieces (progress)
 };
 
 // The progress callback of Run: a non-decreasing fraction, about every ProgressInterval visits.
@@ -237,11 +245,15 @@ struct SweepTally
 class ProgressMeter
 {
 public:
+  /// visitsPerSweep: over all pieces; the pieces of a distributed run report at the same points
+  /// and stop together when any of them is asked to stop.
   ProgressMeter(const std::function<bool(double)>& progress,
     int sweeps,
     double tolerance,
-    long long visitsPerSweep)
+    long long visitsPerSweep,
+    const PieceCollectives& collectives)
     : Progress_(progress)
+    , Collectives_(collectives)
     , Sweeps_(sweeps)
     , Tolerance_(tolerance)
     , VisitsPerSweep_(visitsPerSweep)
@@ -250,7 +262,7 @@ public:
   }
 
   /// False when the caller asks to stop before the first sweep.
-  bool Start() const { return !Progress_ || Progress_(0.0); }
+  bool Start() const { return !Progress_ || AllGoOn(Progress_(0.0)); }
 
   /// After a colour of `size` visits; visitsInSweep counts the visits of the sweep so far.
   /// False when the caller asks to stop.
@@ -267,7 +279,7 @@ public:
                                                : 1;
     // Never backwards, and never "done" before the end: ExpectedSweeps_ may change.
     Reported_ = std::max(Reported_, std::min(0.99, (sweep - 1 + inSweep) / ExpectedSweeps_));
-    return Progress_(Reported_);
+    return AllGoOn(Progress_(Reported_));
   }
 
   /// After an unconverged sweep: re-estimate the sweeps to go.
@@ -295,7 +307,14 @@ public:
   }
 
 private:
+  bool AllGoOn(bool goOn) const
+  {
+    std::string unused;
+    return Collectives_.AllTrue(goOn, unused);
+  }
+
   const std::function<bool(double)>& Progress_;
+  const PieceCollectives& Collectives_;
   int Sweeps_;
   double Tolerance_;
   long long VisitsPerSweep_;
@@ -314,14 +333,16 @@ public:
   SmootherRun(SmoothingMesh& mesh,
     const GeometryModel* geometry,
     const SmootherOptions& options,
-    const StageNodes& nodes);
+    const StageNodes& nodes,
+    const PieceCollectives& collectives);
   SmootherRun(const SmootherRun&) = delete;
   SmootherRun& operator=(const SmootherRun&) = delete;
 
   /// The mesh state, and the per-cell states and reference measures the next sweep uses.
   MeshState Evaluate(bool withObjective)
   {
-    return EvaluateMeshState(Mesh_, Topology_, Objective_, withObjective, Arena_, &Cells_);
+    return EvaluateMeshState(
+      Mesh_, Topology_, Objective_, withObjective, Arena_, &Cells_, Collectives_);
   }
   /// The delta of the next sweep from the last Evaluate(); returns the value to record.
   double ChooseDelta(const MeshState& state);
@@ -330,7 +351,12 @@ public:
   void ChooseCellRules();
   /// Guarded visits keep every cell at or above min(floor, its own quality).
   void SetQualityFloor(double floor) { Rules_.QualityFloor = floor; }
+  /// Over all pieces.
   long long VisitsPerSweep() const { return VisitsPerSweep_; }
+  /// Empty unless the run cannot start (the same on every piece).
+  const std::string& Error() const { return Error_; }
+  /// This piece's time in the exchanges so far.
+  double ExchangeSeconds() const { return Exchange_.Seconds(); }
 
   /// Algorithm 1's loop body: the curve, surface and interior stages; every node when `full`,
   /// else only the active ones (SmootherOptions::ActiveSetFraction). False when aborted.
@@ -339,8 +365,13 @@ public:
 private:
   void ScheduleStages(const StageNodes& nodes);
   void CloneGeometryPerThread(bool needGeometry);
-  bool SmoothStage(const StageSchedule& stage, int sweep, SweepTally& tally, ProgressMeter& meter);
+  bool SmoothStage(int index,
+    const StageSchedule& stage,
+    int sweep,
+    SweepTally& tally,
+    ProgressMeter& meter);
   void SmoothColour(Stage stage, const std::vector<long long>& colour, bool parallel);
+  void RefreshCopies(int stage, int colour);
   double VisitNode(long long n, Stage stage, const GeometryModel* geometry, int& rejected);
   double MoveNode(long long n, Stage stage, const NodeSolveResult& solved);
   NodeSolveResult SolveNode(long long n,
@@ -353,6 +384,9 @@ private:
 
   SmoothingMesh& Mesh_;
   const GeometryModel* Geometry_;
+  /// The other pieces of a distributed mesh (identity in a serial run).
+  const PieceCollectives& Collectives_;
+  PieceExchange Exchange_;
   const bool Planar_;
   const SmoothingTopology Topology_;
   PlanarFrame Frame_;
@@ -385,12 +419,14 @@ private:
   const double ActiveThreshold_;
   int Sweep_ = 0;
   bool FullSweep_ = true;
+  std::string Error_;
 };
 
 // Planar meshes: the in-plane coordinates of one frame for the whole mesh.
 const double* WorkingCoordinates(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const GeometryModel* geometry,
+  const PieceCollectives& collectives,
   PlanarFrame& frame,
   std::vector<double>& plane)
 {
@@ -398,7 +434,7 @@ const double* WorkingCoordinates(const SmoothingMesh& mesh,
   {
     return mesh.Points.data();
   }
-  frame = MakeSmoothingFrame(mesh, topology, geometry);
+  frame = MakeSmoothingFrame(mesh, topology, geometry, collectives);
   const long long nodes = mesh.NumberOfNodes();
   plane.resize(2 * static_cast<std::size_t>(nodes));
   for (long long n = 0; n < nodes; ++n)
@@ -411,14 +447,17 @@ const double* WorkingCoordinates(const SmoothingMesh& mesh,
 SmootherRun::SmootherRun(SmoothingMesh& mesh,
   const GeometryModel* geometry,
   const SmootherOptions& options,
-  const StageNodes& nodes)
+  const StageNodes& nodes,
+  const PieceCollectives& collectives)
   : Mesh_(mesh)
   , Geometry_(geometry)
+  , Collectives_(collectives)
+  , Exchange_(collectives.Piece())
   , Planar_(mesh.Dimension == 2)
   , Topology_(SmoothingTopology::Build(mesh))
   , Objective_(mesh,
       Topology_,
-      WorkingCoordinates(mesh, Topology_, geometry, Frame_, PlaneCoordinates_),
+      WorkingCoordinates(mesh, Topology_, geometry, collectives, Frame_, PlaneCoordinates_),
       Planar_ ? &Frame_ : nullptr)
   // More threads than cores would only oversubscribe (and make TBB complain).
   , Arena_(
@@ -445,14 +484,32 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   CloneGeometryPerThread(nodes.NeedGeometry() || Planar_);
 }
 
+// The colours of every stage, the same on every piece of a distributed mesh
+// (hcsGlobalColouring.h), and the exchange of the copies after each colour.
 void SmootherRun::ScheduleStages(const StageNodes& nodes)
 {
-  Stages_[0] = { Stage::Curve, ColourIndependentNodes(Mesh_, Topology_, nodes.Curve) };
-  Stages_[1] = { Stage::Surface, ColourIndependentNodes(Mesh_, Topology_, nodes.Surface) };
-  Stages_[2] = { Planar_ ? Stage::Plane : Stage::Volume,
-    ColourIndependentNodes(Mesh_, Topology_, nodes.Interior) };
-  VisitsPerSweep_ =
-    static_cast<long long>(nodes.Curve.size() + nodes.Surface.size() + nodes.Interior.size());
+  const std::vector<long long>* lists[3] = { &nodes.Curve, &nodes.Surface, &nodes.Interior };
+  const Stage kinds[3] = { Stage::Curve, Stage::Surface, Planar_ ? Stage::Plane : Stage::Volume };
+  // Node parameters a visit writes, hence what the exchange carries besides xyz.
+  const int parameters[3] = { 1, 2, Planar_ ? 2 : 0 };
+  std::vector<int> nodeColour;
+  VisitsPerSweep_ = 0;
+  for (int s = 0; s < 3; ++s)
+  {
+    nodeColour.assign(static_cast<std::size_t>(Mesh_.NumberOfNodes()), -1);
+    StageColouring colouring = ColourStage(Mesh_, Topology_, *lists[s], Collectives_, nodeColour);
+    if (colouring.Rounds < 0)
+    {
+      Error_ = "the pieces of the distributed mesh disagree on the global node ids (the "
+               "colouring of their interface nodes cannot complete)";
+    }
+    Exchange_.Plan(s, static_cast<int>(colouring.Colours.size()), nodeColour, parameters[s]);
+    for (const long long size : colouring.GlobalSizes)
+    {
+      VisitsPerSweep_ += size;
+    }
+    Stages_[s] = { kinds[s], std::move(colouring.Colours), std::move(colouring.GlobalSizes) };
+  }
   std::size_t largest = 0;
   for (const StageSchedule& stage : Stages_)
   {
@@ -491,7 +548,7 @@ bool SmootherRun::Sweep(int sweep, bool full, SweepTally& tally, ProgressMeter& 
   for (int k = 0; k < 3; ++k)
   {
     const auto start = Clock::now();
-    const bool go = SmoothStage(Stages_[k], sweep, tally, meter);
+    const bool go = SmoothStage(k, Stages_[k], sweep, tally, meter);
     tally.StageSeconds[k] += SecondsSince(start);
     if (!go)
     {
@@ -503,17 +560,19 @@ bool SmootherRun::Sweep(int sweep, bool full, SweepTally& tally, ProgressMeter& 
 
 // One stage, colour by colour; the nodes of a colour share no cell, so they are visited in
 // parallel. Returns false when the caller asked to stop (after the current colour).
-bool SmootherRun::SmoothStage(const StageSchedule& stage,
+bool SmootherRun::SmoothStage(int index,
+  const StageSchedule& stage,
   int sweep,
   SweepTally& tally,
   ProgressMeter& meter)
 {
   // Volume nodes never touch the CAD model; the others may (plane nodes on their face).
   const bool parallel = stage.Kind == Stage::Volume || GeometryPerThread_ || Geometry_ == nullptr;
-  for (const std::vector<long long>& colour : stage.Colours)
+  for (std::size_t c = 0; c < stage.Colours.size(); ++c)
   {
+    const std::vector<long long>& colour = stage.Colours[c];
     SmoothColour(stage.Kind, colour, parallel);
-    // (The place for a per-colour exchange of a distributed run: the colour's nodes are final.)
+    RefreshCopies(index, static_cast<int>(c));
     for (std::size_t v = 0; v < colour.size(); ++v)
     {
       if (Displacements_[v] == Skipped)
@@ -528,12 +587,33 @@ bool SmootherRun::SmoothStage(const StageSchedule& stage,
         tally.MaximumDisplacement = std::max(tally.MaximumDisplacement, Displacements_[v]);
       }
     }
-    if (!meter.AfterColour(sweep, static_cast<long long>(colour.size()), tally.Visits))
+    tally.ScheduledVisits += stage.GlobalSizes[c];
+    if (!meter.AfterColour(sweep, stage.GlobalSizes[c], tally.ScheduledVisits))
     {
       return false;
     }
   }
   return true;
+}
+
+// Distributed runs: the copies of the nodes the colour moved on other pieces take their new
+// values (a no-op in a serial run), and so does what derives from them: their in-plane
+// coordinates, and the step guard's states of the cells around them, stored as the owner's
+// guard stored them when it moved the node (the same evaluation at the same coordinates).
+void SmootherRun::RefreshCopies(int stage, int colour)
+{
+  for (const long long n : Exchange_.AfterColour(stage, colour, Mesh_))
+  {
+    const double* point = Mesh_.Points.data() + 3 * n;
+    if (Planar_)
+    {
+      Frame_.Project(point, PlaneCoordinates_.data() + 2 * n);
+    }
+    if (Options_.GuaranteeValidity)
+    {
+      StepGuard(Objective_, Topology_, Cells_, Rules_, n).Commit(point);
+    }
+  }
 }
 
 // Visits the nodes of one colour, writing their displacements into Displacements_.
@@ -777,6 +857,17 @@ SweepRecord MakeRecord(int sweep, const MeshState& state, double delta, double s
   return entry;
 }
 
+// A sweep's figures over all pieces (identity in a serial run).
+void MergeTally(const PieceCollectives& collectives, SweepTally& tally)
+{
+  tally.MaximumDisplacement = collectives.Maximum(tally.MaximumDisplacement);
+  std::int64_t counts[3] = { tally.Visits, tally.Moved, tally.Rejected };
+  collectives.SumIntegers(counts, 3);
+  tally.Visits = counts[0];
+  tally.Moved = counts[1];
+  tally.Rejected = counts[2];
+}
+
 // Every reason the run is not a success: inverted cells left, not converged. Empty on success.
 std::string StatusMessage(const SmootherResult& result, const SmootherOptions& options)
 {
@@ -809,14 +900,23 @@ HierarchicalSmoother::HierarchicalSmoother(const GeometryModel* geometry, Smooth
 {
 }
 
+SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
+  const std::function<bool(double)>& progress) const
+{
+  return Run(mesh, nullptr, progress);
+}
+
 // Algorithm 1 of the paper.
 SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
+  const MeshPiece* piece,
   const std::function<bool(double)>& progress) const
 {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&start]()
   { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
 
+  // Every check is agreed on by all pieces before the first collective step.
+  const PieceCollectives collectives(piece);
   SmootherResult result;
   result.Message = ValidateSmoothingMesh(mesh);
   if (result.Message.empty())
@@ -827,13 +927,17 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   {
     result.Message = CheckOptions(Options_);
   }
-  if (!result.Message.empty())
+  if (result.Message.empty() && piece)
+  {
+    result.Message = piece->Validate(mesh);
+  }
+  if (!collectives.AllTrue(result.Message.empty(), result.Message))
   {
     return result;
   }
-  const StageNodes nodes = CollectStageNodes(mesh, Options_);
+  const StageNodes nodes = CollectStageNodes(mesh, Options_, piece);
   result.Message = CheckGeometry(mesh, Geometry_, nodes);
-  if (!result.Message.empty())
+  if (!collectives.AllTrue(result.Message.empty(), result.Message))
   {
     return result;
   }
@@ -841,7 +945,12 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   // Nodes and cells numbered along a Hilbert curve while the mesh is smoothed, for memory
   // locality; the caller's numbering is restored on every way out (hcsMeshReordering.h).
   const ScopedMeshReordering reordering(mesh);
-  SmootherRun run(mesh, Geometry_, Options_, CollectStageNodes(mesh, Options_));
+  SmootherRun run(mesh, Geometry_, Options_, CollectStageNodes(mesh, Options_, piece), collectives);
+  if (!run.Error().empty())
+  {
+    result.Message = run.Error();
+    return result;
+  }
   // Sweep 0: the input state, its objective with the delta the first sweep will use.
   const MeshState input = run.Evaluate(false);
   result.InitialInverted = input.Inverted;
@@ -859,7 +968,8 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     return result;
   };
 
-  ProgressMeter meter(progress, Options_.MaximumSweeps, Options_.Tolerance, run.VisitsPerSweep());
+  ProgressMeter meter(
+    progress, Options_.MaximumSweeps, Options_.Tolerance, run.VisitsPerSweep(), collectives);
   if (!meter.Start())
   {
     result.Aborted = true;
@@ -870,12 +980,14 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   for (int sweep = 1; sweep <= Options_.MaximumSweeps; ++sweep)
   {
     SweepTally tally;
+    const double exchangeBefore = run.ExchangeSeconds();
     if (!run.Sweep(sweep, full, tally, meter))
     {
       result.Aborted = true;
       result.Message = "aborted by the caller during sweep " + std::to_string(sweep);
       return finish(run.Evaluate(false).Inverted);
     }
+    MergeTally(collectives, tally);
     // The objective of the sweep with its own deltas (monotone within the sweep), then the
     // deltas of the next sweep from the new state.
     const auto evaluation = Clock::now();
@@ -889,6 +1001,8 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     record.CurveSeconds = tally.StageSeconds[0];
     record.SurfaceSeconds = tally.StageSeconds[1];
     record.VolumeSeconds = tally.StageSeconds[2];
+    record.ExchangeSeconds =
+      piece ? collectives.Maximum(run.ExchangeSeconds() - exchangeBefore) : 0.0;
     delta = run.ChooseDelta(state);
     run.ChooseCellRules();
     record.EvaluationSeconds = SecondsSince(evaluation);

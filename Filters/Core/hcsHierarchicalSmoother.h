@@ -16,6 +16,7 @@
 #pragma once
 
 #include "hcsGeometryModel.h"
+#include "hcsMeshPiece.h"
 #include "hcsSmoothingMesh.h"
 
 #include <functional>
@@ -90,6 +91,9 @@ struct SweepRecord
   double SurfaceSeconds = 0.0;
   double VolumeSeconds = 0.0;
   double EvaluationSeconds = 0.0;
+  /// Distributed runs: wall time of the sweep spent in the exchanges after the colours (waiting
+  /// for the neighbours included), the largest over the pieces. 0 in a serial run.
+  double ExchangeSeconds = 0.0;
 };
 
 struct SmootherResult
@@ -122,6 +126,17 @@ public:
   /// mesh in place for memory locality (hcsMeshReordering.h) and restores the caller's numbering
   /// before it returns: the progress callback must not read the mesh.
   SmootherResult Run(SmoothingMesh& mesh, const std::function<bool(double)>& progress = {}) const;
+
+  /// The same on one piece of a distributed mesh (see hcsMeshPiece.h), collective over the
+  /// pieces: every piece calls it, with the same options and a geometry of the same model. The
+  /// piece visits its owned nodes; the copies of the other pieces' nodes follow after every
+  /// colour; the history and the result are those of the whole mesh, the same on every piece;
+  /// progress is called at the same points on every piece, and the run stops on every piece
+  /// when it returns false on any. The result is bit-identical to Run() on the whole mesh with
+  /// nodes and cells numbered by their global ids. A null piece is Run(mesh, progress).
+  SmootherResult Run(SmoothingMesh& mesh,
+    const MeshPiece* piece,
+    const std::function<bool(double)>& progress = {}) const;
 
   const SmootherOptions& Options() const { return Options_; }
 

@@ -22,18 +22,20 @@ constexpr long long BlockSize = 1024;
 // The sums and extrema of one block of cells.
 struct Partial
 {
-  double Objective = 0.0;
+  ExactSum Objective;
   double MinimumDeterminant = std::numeric_limits<double>::infinity();
   double MinimumQuality = std::numeric_limits<double>::infinity();
-  double SumQuality = 0.0;
-  double SumMeasure = 0.0;
+  ExactSum SumQuality;
+  ExactSum SumMeasure;
   double MinimumRelativeDeterminant = std::numeric_limits<double>::infinity();
   long long Inverted = 0;
+  long long Cells = 0;
 };
 
 void EvaluateBlock(const SmoothingTopology& topology,
   const LocalObjective& objective,
   bool withObjective,
+  const MeshPiece* piece,
   long long first,
   long long end,
   Partial& p,
@@ -48,17 +50,23 @@ void EvaluateBlock(const SmoothingTopology& topology,
     const double reference = topology.CellReferenceMeasure[static_cast<std::size_t>(c)];
     if (cells != nullptr)
     {
+      // Every cell the piece holds: the step guard of an owned node reads its ghost cells too.
       const auto i = static_cast<std::size_t>(c);
       cells->Valid[i] = quality.Inverted ? 0 : 1;
       cells->Quality[i] = quality.Quality;
     }
+    if (piece && !piece->OwnsCell(c))
+    {
+      continue; // its owner counts it
+    }
+    ++p.Cells;
     p.MinimumRelativeDeterminant =
       std::min(p.MinimumRelativeDeterminant, quality.MinimumDeterminant / reference);
     p.MinimumDeterminant = std::min(p.MinimumDeterminant, quality.MinimumDeterminant);
     p.MinimumQuality = std::min(p.MinimumQuality, quality.Quality);
-    p.SumQuality += quality.Quality;
+    p.SumQuality.Add(quality.Quality);
     p.Inverted += quality.Inverted ? 1 : 0;
-    p.SumMeasure += std::abs(ElementMeasure(ref, X));
+    p.SumMeasure.Add(std::abs(ElementMeasure(ref, X)));
     if (withObjective)
     {
       p.Objective += ElementObjective(ref, X, objective.CellDelta(c), objective.Exponent());
@@ -68,12 +76,32 @@ void EvaluateBlock(const SmoothingTopology& topology,
 
 } // namespace
 
+// Merges the pieces' partial states into the whole mesh's (identity in a serial run).
+void MergePieces(const PieceCollectives& collectives, Partial& total)
+{
+  collectives.Sum(total.Objective);
+  collectives.Sum(total.SumQuality);
+  collectives.Sum(total.SumMeasure);
+  std::int64_t counts[2] = { total.Inverted, total.Cells };
+  collectives.SumIntegers(counts, 2);
+  total.Inverted = counts[0];
+  total.Cells = counts[1];
+  double minima[3] = {
+    total.MinimumDeterminant, total.MinimumQuality, total.MinimumRelativeDeterminant
+  };
+  collectives.Minimum(minima, 3);
+  total.MinimumDeterminant = minima[0];
+  total.MinimumQuality = minima[1];
+  total.MinimumRelativeDeterminant = minima[2];
+}
+
 MeshState EvaluateMeshState(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const LocalObjective& objective,
   bool withObjective,
   ThreadArena& arena,
-  CellStates* cells)
+  CellStates* cells,
+  const PieceCollectives& collectives)
 {
   if (cells != nullptr)
   {
@@ -93,6 +121,7 @@ MeshState EvaluateMeshState(const SmoothingMesh& mesh,
         EvaluateBlock(topology,
           objective,
           withObjective,
+          collectives.Piece(),
           b * BlockSize,
           std::min(count, (b + 1) * BlockSize),
           partials[static_cast<std::size_t>(b)],
@@ -102,25 +131,28 @@ MeshState EvaluateMeshState(const SmoothingMesh& mesh,
   Partial total;
   for (const Partial& p : partials)
   {
-    total.Objective += p.Objective;
+    total.Objective.Add(p.Objective);
     total.MinimumDeterminant = std::min(total.MinimumDeterminant, p.MinimumDeterminant);
     total.MinimumQuality = std::min(total.MinimumQuality, p.MinimumQuality);
-    total.SumQuality += p.SumQuality;
-    total.SumMeasure += p.SumMeasure;
+    total.SumQuality.Add(p.SumQuality);
+    total.SumMeasure.Add(p.SumMeasure);
     total.MinimumRelativeDeterminant =
       std::min(total.MinimumRelativeDeterminant, p.MinimumRelativeDeterminant);
     total.Inverted += p.Inverted;
+    total.Cells += p.Cells;
   }
+  MergePieces(collectives, total);
   MeshState state;
-  state.Objective = total.Objective;
+  state.Objective = total.Objective.Value();
   state.Inverted = total.Inverted;
-  if (count > 0)
+  if (total.Cells > 0)
   {
+    const auto count = static_cast<double>(total.Cells);
     state.MinimumDeterminant = total.MinimumDeterminant;
     state.MinimumRelativeDeterminant = total.MinimumRelativeDeterminant;
     state.MinimumQuality = total.MinimumQuality;
-    state.MeanQuality = total.SumQuality / static_cast<double>(count);
-    const double mean = total.SumMeasure / static_cast<double>(count);
+    state.MeanQuality = total.SumQuality.Value() / count;
+    const double mean = total.SumMeasure.Value() / count;
     state.ReferenceDeterminant = mean > 0.0 ? mean : 1.0;
   }
   return state;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "hcsLocalObjective.h"
+#include "hcsMeshPiece.h"
 #include "hcsParallel.h"
 #include "hcsSmoothingMesh.h"
 
@@ -36,14 +37,17 @@ struct CellStates
 };
 
 /// Evaluates every cell at the objective's working coordinates. The objective sum is computed
-/// only when `withObjective` is set; `cells` (optional) receives the per-cell states. Cells are
-/// summed in fixed blocks, in block order, so the result is bit-identical for any number of
-/// threads of `arena`.
+/// only when `withObjective` is set; `cells` (optional) receives the per-cell states (of every
+/// cell the piece holds). The sums are exact (hcsExactSum.h), rounded once, so the result is
+/// bit-identical for any number of threads of `arena` and, for a piece of a distributed mesh,
+/// for any partition: a piece sums the cells it owns and the state is that of the whole mesh, on
+/// every piece (collective).
 MeshState EvaluateMeshState(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const LocalObjective& objective,
   bool withObjective,
   ThreadArena& arena,
-  CellStates* cells = nullptr);
+  CellStates* cells = nullptr,
+  const PieceCollectives& collectives = PieceCollectives(nullptr));
 
 } // namespace hcs
