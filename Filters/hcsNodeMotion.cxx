@@ -1,7 +1,5 @@
 #include "hcsNodeMotion.h"
 
-#include "hcsSmoothingMesh.h"
-
 #include "vtkDoubleArray.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
@@ -26,9 +24,13 @@ SmoothingStage StageOfNode(int dimension, int meshDimension)
   }
 }
 
-void AddNodeMotionArrays(vtkPoints* input, const SmoothingMesh& smoothed, vtkPointData* out)
+void AddNodeMotionArrays(vtkPoints* input,
+  vtkPoints* smoothed,
+  const std::vector<int>& dimension,
+  int meshDimension,
+  vtkPointData* out)
 {
-  const vtkIdType n = input->GetNumberOfPoints();
+  const auto n = static_cast<vtkIdType>(dimension.size()); // input may be null when empty
   vtkNew<vtkDoubleArray> displacement;
   displacement->SetName("Displacement");
   displacement->SetNumberOfComponents(3);
@@ -39,14 +41,15 @@ void AddNodeMotionArrays(vtkPoints* input, const SmoothingMesh& smoothed, vtkPoi
   for (vtkIdType p = 0; p < n; ++p)
   {
     double before[3];
+    double after[3];
     input->GetPoint(p, before);
-    const double* after = smoothed.Points.data() + 3 * p;
+    smoothed->GetPoint(p, after);
     const double d[3] = { after[0] - before[0], after[1] - before[1], after[2] - before[2] };
     displacement->SetTypedTuple(p, d);
     // An unmoved node keeps its coordinates bit for bit (float inputs convert exactly).
     const bool moved = d[0] != 0.0 || d[1] != 0.0 || d[2] != 0.0;
-    const int dimension = smoothed.NodeDimension[static_cast<std::size_t>(p)];
-    stage->SetValue(p, moved ? static_cast<int>(StageOfNode(dimension, smoothed.Dimension)) : 0);
+    const int d = dimension[static_cast<std::size_t>(p)];
+    stage->SetValue(p, moved ? static_cast<int>(StageOfNode(d, meshDimension)) : 0);
   }
   out->AddArray(stage);
   out->SetVectors(displacement);

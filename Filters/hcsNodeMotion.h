@@ -4,13 +4,13 @@
 
 #include "vtkType.h"
 
+#include <vector>
+
 class vtkPointData;
 class vtkPoints;
 
 namespace hcs
 {
-struct SmoothingMesh;
-
 /// The stages of the hierarchical sweep, as SmoothingStage values (0: the node did not move).
 enum class SmoothingStage : int
 {
@@ -28,5 +28,11 @@ SmoothingStage StageOfNode(int dimension, int meshDimension);
 /// Adds to `out` the point arrays `Displacement` (3 components, smoothed minus input position;
 /// made the active vectors, so that Warp By Vector and Glyph pick it) and `SmoothingStage`
 /// (int: the stage that moved the node, 0 for a node that did not move).
-void AddNodeMotionArrays(vtkPoints* input, const SmoothingMesh& smoothed, vtkPointData* out);
+/// `smoothed` holds the output points (the input's, moved), `dimension` their CAD entity
+/// dimension, `meshDimension` the smoothed cells' dimension.
+void AddNodeMotionArrays(vtkPoints* input,
+  vtkPoints* smoothed,
+  const std::vector<int>& dimension,
+  int meshDimension,
+  vtkPointData* out);
 } // namespace hcs

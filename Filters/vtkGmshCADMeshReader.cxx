@@ -19,6 +19,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPointData.h"
@@ -706,12 +707,14 @@ vtkGmshCADMeshReader::vtkGmshCADMeshReader()
 {
   this->SetNumberOfInputPorts(0);
   this->SetProgressText("Gmsh CAD Mesh Reader"); // ParaView's progress bar: the menu label
+  this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
 vtkGmshCADMeshReader::~vtkGmshCADMeshReader()
 {
   this->SetFileName(nullptr);
   this->SetCADFileName(nullptr);
+  this->SetController(nullptr);
 }
 
 bool vtkGmshCADMeshReader::CanReadFile(const char* path)
@@ -768,7 +771,7 @@ bool vtkGmshCADMeshReader::CheckFile()
 }
 
 //------------------------------------------------------------------------------------------------
-int vtkGmshCADMeshReader::RequestData(vtkInformation*,
+int vtkGmshCADMeshReader::ReadWholeMesh(vtkInformation*,
   vtkInformationVector**,
   vtkInformationVector* outputVector)
 {

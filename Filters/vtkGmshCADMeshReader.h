@@ -35,9 +35,13 @@
  * warning. The CAD file name is passed downstream as the field data string array `CADFileName`
  * (vtkHierarchicalCADSmoother uses it when its own CADFileName is empty).
  *
- * In a distributed pipeline (pvbatch / pvserver under MPI) piece 0 holds the whole mesh and the
- * other pieces are empty: the reader does not declare CAN_HANDLE_PIECE_REQUEST, so the
- * executive runs it for piece 0 only.
+ * Pieces (hcsReaderPieces.cxx): asked for piece p of n > 1, the reader gives the cells of
+ * piece p of a recursive coordinate bisection of the cell centroids (hcsRecursiveBisection.h)
+ * and the nodes they use, with point data `GlobalPointIds` and cell data `GlobalCellIds`, the
+ * point and cell numbers of the whole mesh (set as the global ids). In a distributed pipeline
+ * (pvbatch / pvserver under MPI, one piece per rank of Controller) rank 0 reads the file and
+ * sends every rank its piece; a process asking for one piece on its own reads the file and
+ * keeps that piece.
  *
  * Errors (missing file, a FIFO, directory or device, a file that does not start with $MeshFormat
  * or does not end in .msh, a refusal of the pre-scan, a file gmsh cannot read as a mesh, no
@@ -52,6 +56,7 @@
 #include "hcsFiltersModule.h" // for export macro
 #include "vtkUnstructuredGridAlgorithm.h"
 
+class vtkMultiProcessController;
 class vtkPoints;
 
 class HCSFILTERS_EXPORT vtkGmshCADMeshReader : public vtkUnstructuredGridAlgorithm
@@ -91,18 +96,35 @@ public:
   /// on a FIFO; cheap to call.
   static bool CanReadFile(const char* path);
 
+  ///@{
+  /// The ranks that read the pieces together (default: the global controller): rank 0 reads
+  /// and sends the others their pieces. Null: every process reads the file for its piece.
+  virtual void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
 protected:
   vtkGmshCADMeshReader();
   ~vtkGmshCADMeshReader() override;
 
+  /// Declares that the reader splits the mesh into pieces.
+  int RequestInformation(vtkInformation* request,
+    vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+  /// The requested piece (hcsReaderPieces.cxx); the whole mesh when one piece is asked for.
   int RequestData(vtkInformation* request,
     vtkInformationVector** inputVector,
     vtkInformationVector* outputVector) override;
+  /// Reads the whole file into the output.
+  int ReadWholeMesh(vtkInformation* request,
+    vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector);
 
   char* FileName = nullptr;
   char* CADFileName = nullptr;
   int ElementDimension = -1;
   double CADRelativeTolerance = 1e-6;
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   /// FileName names a regular file that starts with $MeshFormat, ends in .msh and passes the

@@ -9,6 +9,7 @@
 #include "hcsNodeClassification.h"
 #include "hcsNodeMotion.h"
 #include "hcsOCCTModel.h"
+#include "hcsPartitionedGrid.h"
 #include "hcsRunSummary.h"
 #include "hcsSmoothingMesh.h"
 #include "vtkMeshDistortionQuality.h"
@@ -22,6 +23,7 @@
 #include "vtkInformation.h"
 #include "vtkInformationVector.h"
 #include "vtkIntArray.h"
+#include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOutputWindow.h"
@@ -43,6 +45,7 @@
 #include <string>
 
 vtkStandardNewMacro(vtkHierarchicalCADSmoother);
+vtkCxxSetObjectMacro(vtkHierarchicalCADSmoother, Controller, vtkMultiProcessController);
 
 namespace
 {
@@ -95,11 +98,13 @@ vtkHierarchicalCADSmoother::vtkHierarchicalCADSmoother()
   this->SetInputArrayToProcess(1, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "CADEntityTag");
   this->SetInputArrayToProcess(
     2, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "CADParametricCoordinates");
+  this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
 vtkHierarchicalCADSmoother::~vtkHierarchicalCADSmoother()
 {
   this->SetCADFileName(nullptr);
+  this->SetController(nullptr);
 }
 
 //------------------------------------------------------------------------------------------------
@@ -121,13 +126,18 @@ int vtkHierarchicalCADSmoother::FillOutputPortInformation(int port, vtkInformati
 /// What the steps of RequestData hand to each other.
 struct vtkHierarchicalCADSmoother::Work
 {
+  /// The grid the steps read: the input, or in a distributed run the rank's piece with its
+  /// ghost layer (Partition->Working()).
   vtkUnstructuredGrid* Input = nullptr;
   std::string CADFileName; // this->CADFileName, or the input's
   bool CADFromUpstream = false;
+  vtkUnstructuredGrid* Original = nullptr; ///< the pipeline's input
+  std::unique_ptr<hcs::PartitionedGrid> Partition;
+  hcs::MeshPiece Piece;
   hcs::SmoothingMesh Mesh;
   bool ParametersMissing = false;
   std::string ParameterArrayName = "CADParametricCoordinates";
-  std::vector<vtkIdType> CellIds; ///< the input cell of each smoothed cell
+  std::vector<vtkIdType> CellIds; ///< the working-grid cell of each smoothed cell
   std::unique_ptr<hcs::OCCTModel> Model;
   hcs::SmootherResult Result;
 };
@@ -139,31 +149,38 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
 {
   this->RecordFailure();
   Work work;
+  work.Partition = std::make_unique<hcs::PartitionedGrid>(this->Controller);
   work.Input = this->CheckRequest(vtkDataObject::GetData(inputVector[0], 0));
-  if (!work.Input)
+  if (!this->AllRanks(work, work.Input != nullptr))
   {
     return 0;
   }
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   this->UpdateProgress(0.0);
-  if (work.Input->GetNumberOfPoints() == 0 && work.Input->GetNumberOfCells() == 0)
+  if (work.Partition->Sum(work.Input->GetNumberOfPoints() + work.Input->GetNumberOfCells()) == 0)
   {
     return this->PassEmptyInput(work, outputVector);
   }
-  if (!this->ChooseCADFile(work) || !this->ReadClassification(work) ||
-      !this->ExtractSmoothedCells(work))
+  work.Original = work.Input;
+  if (!this->AllRanks(work, this->ChooseCADFile(work)) || !this->PrepareWorkingGrid(work) ||
+      !this->AllRanks(work, this->ReadClassification(work)) ||
+      !this->AllRanks(work, this->ExtractSmoothedCells(work)) || !this->MakePiece(work))
   {
     return 0;
   }
   FreezeNodes(work);
-  if (!this->LoadCAD(work) || !this->CheckGeometry(work) || !this->ValidateClassification(work) ||
+  if (!this->AllRanks(work,
+        this->LoadCAD(work) && this->CheckGeometry(work) && this->ValidateClassification(work)) ||
       !this->RunSmoother(work))
   {
     return 0;
   }
   WriteOutput(work, output);
   this->ReportStatus(output);
-  WriteHistory(work.Result, vtkTable::GetData(outputVector, 1));
+  // The history is global: rank 0 shows it, the others give its columns without rows (so that
+  // ParaView, which appends the ranks' tables, shows it once).
+  WriteHistory(work.Partition->Rank() == 0 ? work.Result : hcs::SmootherResult(),
+    vtkTable::GetData(outputVector, 1));
   this->RecordRun(work);
   this->UpdateProgress(1.0);
   return 1;
@@ -172,8 +189,9 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
 //------------------------------------------------------------------------------------------------
 int vtkHierarchicalCADSmoother::PassEmptyInput(const Work& work, vtkInformationVector* outputVector)
 {
-  // An empty piece of a distributed mesh is normal (the reader fills piece 0): passed through.
-  // An empty mesh in a serial run is a mistake the user must hear about.
+  // An empty mesh (on every rank) in a serial run is a mistake the user must hear about; in a
+  // distributed pipeline it is passed through. (A single empty piece of a non-empty distributed
+  // mesh is smoothed with the others: it simply owns nothing.)
   vtkInformation* info = outputVector->GetInformationObject(0);
   const int pieces = info->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
                        ? info->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
@@ -238,9 +256,55 @@ bool vtkHierarchicalCADSmoother::ChooseCADFile(Work& work)
 }
 
 //------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::AllRanks(Work& work, bool ok)
+{
+  std::string error;
+  if (work.Partition->AllRanks(ok, error))
+  {
+    return true;
+  }
+  if (ok)
+  {
+    vtkErrorMacro("Smoothing stopped: " << error << ".");
+  }
+  return false;
+}
+
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::PrepareWorkingGrid(Work& work)
+{
+  std::string error;
+  if (!work.Partition->Prepare(work.Input, error))
+  {
+    vtkErrorMacro("Cannot smooth this partition of the mesh: " << error << ".");
+    return false;
+  }
+  work.Input = work.Partition->Working();
+  return true;
+}
+
+//------------------------------------------------------------------------------------------------
+bool vtkHierarchicalCADSmoother::MakePiece(Work& work)
+{
+  std::string error;
+  if (!work.Partition->MakePiece(work.Mesh, work.CellIds, work.Piece, error))
+  {
+    vtkErrorMacro("Cannot smooth this partition of the mesh: " << error << ".");
+    return false;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------------------------
 bool vtkHierarchicalCADSmoother::ReadClassification(Work& work)
 {
   const vtkIdType numberOfPoints = work.Input->GetNumberOfPoints();
+  if (numberOfPoints == 0)
+  {
+    return true; // an empty piece of a distributed mesh (may lack the arrays)
+  }
+  // Resolved by name on the working grid (a distributed piece with its ghost layer holds the
+  // input's arrays under their names).
   const hcs::ClassificationArrays arrays = hcs::SelectClassificationArrays(this, work.Input);
   if (!arrays.Error.empty())
   {
@@ -303,8 +367,9 @@ bool vtkHierarchicalCADSmoother::ExtractSmoothedCells(Work& work)
 {
   vtkUnstructuredGrid* input = work.Input;
   const vtkIdType numberOfPoints = input->GetNumberOfPoints();
-  const int dimension = hcs::HighestCellDimension(input);
-  if (numberOfPoints == 0 || dimension < 2)
+  // The mesh's dimension over all ranks (a piece may hold only carried-along faces, or nothing).
+  const int dimension = work.Partition->Maximum(hcs::HighestCellDimension(input));
+  if ((numberOfPoints == 0 && !work.Partition->Distributed()) || dimension < 2)
   {
     vtkErrorMacro("The input has no 2D or 3D cells to smooth ("
                   << input->GetNumberOfCells() << " cells, " << numberOfPoints << " points).");
@@ -330,7 +395,8 @@ bool vtkHierarchicalCADSmoother::ExtractSmoothedCells(Work& work)
   }
   hcs::SmoothingMesh& mesh = work.Mesh;
   mesh.Dimension = dimension;
-  mesh.Points = hcs::PointsAsDoubles(input->GetPoints());
+  mesh.Points =
+    input->GetPoints() ? hcs::PointsAsDoubles(input->GetPoints()) : std::vector<double>();
   mesh.CellTypes = std::move(cells.Types);
   mesh.CellOffsets = std::move(cells.Offsets);
   mesh.CellConnectivity = std::move(cells.Connectivity);
@@ -344,7 +410,7 @@ bool vtkHierarchicalCADSmoother::ExtractSmoothedCells(Work& work)
                               "is corrupt.");
     return false;
   }
-  return dimension == 3 || this->CheckPlanar(work);
+  return dimension == 3 || mesh.NumberOfCells() == 0 || this->CheckPlanar(work);
 }
 
 //------------------------------------------------------------------------------------------------
@@ -512,7 +578,13 @@ bool vtkHierarchicalCADSmoother::RunSmoother(Work& work)
   options.SmoothVolume = this->SmoothVolume;
   options.Threads = this->NumberOfThreads;
   const hcs::HierarchicalSmoother smoother(work.Model.get(), options);
+  // The working grid is no longer needed (the mesh and the ids hold what it had): free it
+  // before the smoother builds its working data.
+  work.Partition->ReleaseWorkingGrid();
+  work.Input = nullptr;
+  // The fraction is the whole mesh's, the same on every rank; any rank's abort stops all.
   work.Result = smoother.Run(work.Mesh,
+    &work.Piece,
     [this](double fraction)
     {
       this->UpdateProgress(0.05 + 0.9 * fraction);
@@ -534,6 +606,14 @@ bool vtkHierarchicalCADSmoother::RunSmoother(Work& work)
     // Inverted cells left always deserve a warning (ParaView's output window shows it).
     vtkWarningMacro("Smoothing: " << result.Message << ".");
   }
+  // Never write a cracked mesh: every copy of an interface node must equal its owner's node.
+  const long long stale = work.Partition->CountStaleCopies(work.Mesh, work.Piece);
+  if (stale > 0)
+  {
+    vtkErrorMacro(<< stale << " copies of interface nodes differ from their owner's node after "
+                  << "smoothing; the pieces would not fit together. This is a bug.");
+    return false;
+  }
   return true;
 }
 
@@ -542,30 +622,50 @@ void vtkHierarchicalCADSmoother::WriteOutput(const Work& work, vtkUnstructuredGr
 {
   // The input's structure and arrays, the new points and parameters, the quality arrays.
   const hcs::SmoothingMesh& mesh = work.Mesh;
-  const vtkIdType numberOfPoints = work.Input->GetNumberOfPoints();
+  vtkUnstructuredGrid* input = work.Original;
+  const vtkIdType numberOfPoints = input->GetNumberOfPoints();
   vtkNew<vtkUnstructuredGrid> smoothed;
-  smoothed->ShallowCopy(work.Input);
+  smoothed->ShallowCopy(input);
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(numberOfPoints);
-  auto* xyz = vtkDoubleArray::SafeDownCast(points->GetData());
-  std::copy(mesh.Points.begin(), mesh.Points.end(), xyz->GetPointer(0));
-  smoothed->SetPoints(points);
-
   vtkNew<vtkDoubleArray> parameters;
   parameters->SetName(work.ParameterArrayName.c_str());
   parameters->SetNumberOfComponents(2);
   parameters->SetNumberOfTuples(numberOfPoints);
-  std::copy(mesh.NodeParameters.begin(), mesh.NodeParameters.end(), parameters->GetPointer(0));
+  // Each input point takes its node of the (working) mesh; a point the working grid lacks (only
+  // in the input's own extra ghost layers) keeps its input values.
+  const std::vector<vtkIdType> node = work.Partition->InputToWorking(input);
+  vtkDataArray* inputParameters = input->GetPointData()->GetArray(work.ParameterArrayName.c_str());
+  double* xyz = vtkDoubleArray::SafeDownCast(points->GetData())->GetPointer(0);
+  double* tu = parameters->GetPointer(0);
+  std::vector<int> dimension(static_cast<std::size_t>(numberOfPoints), 0);
+  for (vtkIdType p = 0; p < numberOfPoints; ++p)
+  {
+    const vtkIdType n = node[static_cast<std::size_t>(p)];
+    if (n >= 0)
+    {
+      std::copy_n(mesh.Points.begin() + 3 * n, 3, xyz + 3 * p);
+      std::copy_n(mesh.NodeParameters.begin() + 2 * n, 2, tu + 2 * p);
+      dimension[static_cast<std::size_t>(p)] = mesh.NodeDimension[static_cast<std::size_t>(n)];
+      continue;
+    }
+    input->GetPoint(p, xyz + 3 * p);
+    tu[2 * p] = inputParameters ? inputParameters->GetComponent(p, 0) : 0.0;
+    tu[2 * p + 1] = inputParameters ? inputParameters->GetComponent(p, 1) : 0.0;
+  }
+  smoothed->SetPoints(points);
   // Same name: replaces the (shallow-copied) input array in the output only.
   smoothed->GetPointData()->AddArray(parameters);
 
   vtkNew<vtkMeshDistortionQuality> quality;
+  quality->SetController(work.Partition->Controller());
   quality->SetInputData(smoothed);
   quality->SetCellDimension(mesh.Dimension); // carried-along boundary faces are not smoothed
   quality->Update();
   output->ShallowCopy(quality->GetOutput());
-  hcs::AddNodeMotionArrays(work.Input->GetPoints(), mesh, output->GetPointData());
+  hcs::AddNodeMotionArrays(
+    input->GetPoints(), points, dimension, mesh.Dimension, output->GetPointData());
   WriteStatus(work.Result, output);
   vtkNew<vtkStringArray> cadFile; // for a smoother further downstream
   cadFile->SetName("CADFileName");
@@ -637,7 +737,8 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
     "CurveSeconds",
     "SurfaceSeconds",
     "VolumeSeconds",
-    "EvaluationSeconds" };
+    "EvaluationSeconds",
+    "ExchangeSeconds" };
   for (const char* name : columns)
   {
     vtkNew<vtkDoubleArray> column;
@@ -664,7 +765,8 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
       s.CurveSeconds,
       s.SurfaceSeconds,
       s.VolumeSeconds,
-      s.EvaluationSeconds };
+      s.EvaluationSeconds,
+      s.ExchangeSeconds };
     for (std::size_t k = 0; k < std::size(values); ++k)
     {
       vtkDoubleArray::SafeDownCast(history->GetColumn(k))
@@ -783,4 +885,5 @@ void vtkHierarchicalCADSmoother::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SmoothVolume: " << this->SmoothVolume << "\n";
   os << indent << "ReprojectInvalidParameters: " << this->ReprojectInvalidParameters << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
 }

@@ -48,6 +48,15 @@
  * conventional name; a selected array that is not in the input is an error naming it; an array
  * is never used for a role it does not hold (the tag array as dimensions is an error, the
  * dimension array as parameters is ignored and the parameters are projected).
+ *
+ * Distributed (pvbatch / pvserver under MPI, Controller with more than one process): every rank
+ * smooths its own piece of any partition (the piece-aware reader, Redistribute DataSet, a
+ * .pvtu) and the output stays partitioned. The filter gives each piece one ghost layer, owners
+ * and global ids (hcsPartitionedGrid.h), colours from the global ids, visits its owned nodes and
+ * exchanges the interface nodes after every colour. The result is bit-identical to the serial
+ * run when the point global ids are the serial point numbers (as the reader writes them);
+ * statistics, history and progress are global, abort stops every rank, and the request fails
+ * on every rank if the copies of a node could differ. Every rank loads the CAD model itself.
  */
 #pragma once
 
@@ -57,6 +66,7 @@
 #include <memory> // for std::unique_ptr
 
 class vtkDataArray;
+class vtkMultiProcessController;
 class vtkTable;
 namespace hcs
 {
@@ -191,6 +201,11 @@ public:
   double GetLastSeconds();
   const char* GetLastCADFileName();
   const char* GetLastRunSummary();
+  /// The ranks that smooth the pieces together: by default the global controller (every rank
+  /// of pvbatch or pvserver). With more than one process every rank must run the filter at
+  /// the same time (ParaView's pipelines do); set null to smooth each piece on its own.
+  virtual void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
   ///@}
 
 protected:
@@ -214,6 +229,7 @@ protected:
   bool ReprojectInvalidParameters = false;
   int NumberOfThreads = 0;
   bool NoParametricCoordinatesArray = false; // "None" selected: project the parameters
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   // The steps of RequestData, in order. Each reports its own error and returns false (or null)
@@ -221,10 +237,18 @@ private:
   struct Work; // what the steps hand to each other (defined in the .cxx)
   /// The input as an unstructured grid; null otherwise.
   vtkUnstructuredGrid* CheckRequest(vtkDataObject* inputObject);
-  /// An empty input: passed through as an empty piece of a distributed mesh, an error otherwise.
+  /// An empty input (on every rank): passed through in a distributed pipeline, an error
+  /// otherwise.
   int PassEmptyInput(const Work& work, vtkInformationVector* outputVector);
   /// work.CADFileName: CADFileName, or the input's (field data); it must be a readable file.
   bool ChooseCADFile(Work& work);
+  /// Distributed runs: every step's outcome is agreed on by all ranks (a rank that failed
+  /// reported why; the others say which rank stopped them).
+  bool AllRanks(Work& work, bool ok);
+  /// The grid the steps read: the input, or its piece with a ghost layer (distributed runs).
+  bool PrepareWorkingGrid(Work& work);
+  /// Global ids, owners and links of work.Mesh, cells in their canonical order.
+  bool MakePiece(Work& work);
   /// The classification point arrays into work.Mesh (dimension, tag, parameters), selected by
   /// the rules of hcsClassificationArrays.h.
   bool ReadClassification(Work& work);

@@ -1,13 +1,17 @@
 #include "vtkMeshDistortionQuality.h"
 
+#include "hcsControllerCommunicator.h"
 #include "hcsGridConversion.h"
 #include "hcsMeshQuality.h"
+#include "hcsPieceQuality.h"
 
 #include <vtkCellData.h>
+#include <vtkDataSetAttributes.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
+#include <vtkMultiProcessController.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPoints.h>
@@ -25,6 +29,7 @@
 #include <vector>
 
 vtkStandardNewMacro(vtkMeshDistortionQuality);
+vtkCxxSetObjectMacro(vtkMeshDistortionQuality, Controller, vtkMultiProcessController);
 
 namespace
 {
@@ -120,15 +125,20 @@ vtkMeshDistortionQuality::vtkMeshDistortionQuality()
 {
   this->SetNumberOfOutputPorts(2);
   this->SetProgressText("Mesh Distortion Quality"); // ParaView's progress bar: the menu label
+  this->SetController(vtkMultiProcessController::GetGlobalController());
 }
 
-vtkMeshDistortionQuality::~vtkMeshDistortionQuality() = default;
+vtkMeshDistortionQuality::~vtkMeshDistortionQuality()
+{
+  this->SetController(nullptr);
+}
 
 void vtkMeshDistortionQuality::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Delta: " << this->Delta << "\n";
   os << indent << "CellDimension: " << this->CellDimension << "\n";
+  os << indent << "Controller: " << this->Controller << "\n";
 }
 
 int vtkMeshDistortionQuality::FillOutputPortInformation(int port, vtkInformation* info)
@@ -159,6 +169,11 @@ int vtkMeshDistortionQuality::RequestData(vtkInformation*,
   // never touched.
   output->ShallowCopy(input);
   const vtkIdType numberOfCells = input->GetNumberOfCells();
+  // The other ranks' cells count in the statistics and the 2D frame (collective).
+  hcs::ControllerCommunicator communicator(this->Controller);
+  hcs::MeshPiece ranks;
+  ranks.Communicator = &communicator;
+  const hcs::PieceCollectives collectives(communicator.NumberOfPieces() > 1 ? &ranks : nullptr);
 
   const hcs::GridCells cells =
     hcs::ExtractCells(input, this->CellDimension == 1 ? 0 : this->CellDimension);
@@ -184,16 +199,27 @@ int vtkMeshDistortionQuality::RequestData(vtkInformation*,
   mesh.Points = points.data();
   mesh.NumberOfPoints = static_cast<long long>(points.size() / 3);
 
-  const bool has2D = std::any_of(cells.Types.begin(),
+  // Ghost cells (copies of other ranks' cells) are measured but not counted.
+  std::vector<unsigned char> counted(cells.CellIds.size(), 1);
+  if (vtkUnsignedCharArray* ghosts = input->GetCellGhostArray())
+  {
+    for (std::size_t i = 0; i < cells.CellIds.size(); ++i)
+    {
+      counted[i] =
+        (ghosts->GetValue(cells.CellIds[i]) & vtkDataSetAttributes::DUPLICATECELL) ? 0 : 1;
+    }
+  }
+  bool has2D = std::any_of(cells.Types.begin(),
     cells.Types.end(),
     [](hcs::ElementType type) { return hcs::ElementDimension(type) == 2; });
+  has2D = collectives.Maximum(has2D ? 1.0 : 0.0) > 0.0;
   if (has2D)
   {
     // One frame for the whole surface part keeps flipped cells detectable; a curved surface has
     // no such frame and each cell is then measured in its own plane.
-    hcs::ComputeMeshPlanarFrame(mesh, mesh.Frame);
-    const double tolerance = 1e-6 * SurfaceBoundingBoxDiagonal(mesh);
-    if (hcs::MaximumPlaneDistance(mesh, mesh.Frame) > tolerance)
+    hcs::PiecePlanarFrame(mesh, counted.data(), collectives, mesh.Frame);
+    const double tolerance = 1e-6 * collectives.Maximum(SurfaceBoundingBoxDiagonal(mesh));
+    if (hcs::PieceMaximumPlaneDistance(mesh, mesh.Frame, collectives) > tolerance)
     {
       mesh.PerCellPlanarFrames = true;
       vtkWarningMacro("The 2D cells do not lie in one plane: each is measured in its own plane, "
@@ -228,34 +254,40 @@ int vtkMeshDistortionQuality::RequestData(vtkInformation*,
 
   // Statistics from the per-cell values written above, so that the table always describes the
   // Quality array (with Delta > 0 as well).
-  std::array<std::vector<double>, hcs::NumberOfElementTypes> typeQuality, typeScaledJacobian;
-  std::array<std::vector<unsigned char>, hcs::NumberOfElementTypes> typeInverted;
+  std::array<std::vector<double>, hcs::NumberOfElementTypes + 1> typeQuality, typeScaledJacobian;
+  std::array<std::vector<unsigned char>, hcs::NumberOfElementTypes + 1> typeInverted;
   for (std::size_t i = 0; i < cells.Types.size(); ++i)
   {
-    const int t = static_cast<int>(cells.Types[i]);
-    typeQuality[t].push_back(quality.Quality[i]);
-    typeScaledJacobian[t].push_back(quality.MinimumScaledJacobian[i]);
-    typeInverted[t].push_back(quality.Inverted[i]);
+    // Per type, and all cells in the last entry.
+    for (const int t : { static_cast<int>(cells.Types[i]), hcs::NumberOfElementTypes })
+    {
+      if (counted[i])
+      {
+        typeQuality[t].push_back(quality.Quality[i]);
+        typeScaledJacobian[t].push_back(quality.MinimumScaledJacobian[i]);
+        typeInverted[t].push_back(quality.Inverted[i]);
+      }
+    }
   }
   std::vector<std::string> rowNames;
   std::vector<hcs::QualityStatistics> rows;
-  for (int t = 0; t < hcs::NumberOfElementTypes; ++t)
+  for (int t = 0; t <= hcs::NumberOfElementTypes; ++t)
   {
-    if (typeQuality[t].empty())
+    // Every rank computes every row: the types present anywhere have rows everywhere.
+    const hcs::QualityStatistics row = hcs::PieceQualityStatistics(typeQuality[t].data(),
+      typeScaledJacobian[t].data(),
+      typeInverted[t].data(),
+      static_cast<long long>(typeQuality[t].size()),
+      collectives);
+    if (row.Count == 0 && t < hcs::NumberOfElementTypes)
     {
       continue;
     }
-    rowNames.emplace_back(hcs::ElementTypeName(static_cast<hcs::ElementType>(t)));
-    rows.push_back(hcs::ComputeQualityStatistics(typeQuality[t].data(),
-      typeScaledJacobian[t].data(),
-      typeInverted[t].data(),
-      static_cast<long long>(typeQuality[t].size())));
+    rowNames.emplace_back(t < hcs::NumberOfElementTypes
+                            ? hcs::ElementTypeName(static_cast<hcs::ElementType>(t))
+                            : "All");
+    rows.push_back(row);
   }
-  rowNames.emplace_back("All");
-  rows.push_back(hcs::ComputeQualityStatistics(quality.Quality.data(),
-    quality.MinimumScaledJacobian.data(),
-    quality.Inverted.data(),
-    mesh.NumberOfCells));
 
   vtkFieldData* fieldData = output->GetFieldData();
   for (std::size_t r = 0; r < rows.size(); ++r)
@@ -264,20 +296,22 @@ int vtkMeshDistortionQuality::RequestData(vtkInformation*,
     fieldData->AddArray(StatisticsArray(prefix + "QualityStatistics", rows[r]));
   }
 
+  // The table's rows on one rank only: ParaView shows the ranks' tables one after the other.
+  const bool tableRows = communicator.Piece() == 0;
   vtkNew<vtkStringArray> typeColumn;
   typeColumn->SetName("CellType");
-  for (const std::string& name : rowNames)
+  for (std::size_t r = 0; tableRows && r < rowNames.size(); ++r)
   {
-    typeColumn->InsertNextValue(name);
+    typeColumn->InsertNextValue(rowNames[r]);
   }
   table->AddColumn(typeColumn);
   for (std::size_t k = 0; k < StatisticsNames.size(); ++k)
   {
     vtkNew<vtkDoubleArray> column;
     column->SetName(StatisticsNames[k]);
-    for (const hcs::QualityStatistics& s : rows)
+    for (std::size_t r = 0; tableRows && r < rows.size(); ++r)
     {
-      column->InsertNextValue(StatisticsValues(s)[k]);
+      column->InsertNextValue(StatisticsValues(rows[r])[k]);
     }
     table->AddColumn(column);
   }

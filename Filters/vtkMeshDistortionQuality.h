@@ -24,11 +24,19 @@
  * holds the same statistics as a vtkTable (one row per type, then `All`).
  *
  * The smoother (vtkHierarchicalCADSmoother) computes its output arrays with this filter.
+ *
+ * Ghost cells (vtkGhostType DUPLICATECELL) get their arrays but stay out of the statistics. In a
+ * distributed pipeline (Controller with more than one process) the statistics and the plane of
+ * a 2D mesh are those of all ranks' cells together (exact sums: the serial run's numbers), the
+ * same field data on every rank, and the table's rows on rank 0 only (ParaView appends the
+ * ranks' tables).
  */
 #pragma once
 
 #include "hcsFiltersModule.h" // for export macro
 #include "vtkUnstructuredGridAlgorithm.h"
+
+class vtkMultiProcessController;
 
 class HCSFILTERS_EXPORT vtkMeshDistortionQuality : public vtkUnstructuredGridAlgorithm
 {
@@ -53,6 +61,13 @@ public:
   vtkGetMacro(CellDimension, int);
   ///@}
 
+  ///@{
+  /// The ranks whose cells the statistics cover: by default the global controller. With more
+  /// than one process every rank must run the filter at the same time; null: this piece only.
+  virtual void SetController(vtkMultiProcessController*);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
 protected:
   vtkMeshDistortionQuality();
   ~vtkMeshDistortionQuality() override;
@@ -62,6 +77,7 @@ protected:
 
   double Delta = 0.0;
   int CellDimension = 0;
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   vtkMeshDistortionQuality(const vtkMeshDistortionQuality&) = delete;

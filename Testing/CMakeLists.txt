@@ -114,16 +114,48 @@ foreach(script IN LISTS py_tests)
     ENVIRONMENT "${hcs_py_env};PYTHONPATH=${hcs_pythonpath}" LABELS Python)
 endforeach()
 
-# Python/mpi_*.py: pvbatch --symmetric on 2 MPI processes (OpenMPI; root allowed for CI boxes).
+# Python/mpi_*.py: pvbatch --symmetric under MPI (OpenMPI; root allowed for CI boxes, more ranks
+# than cores allowed). A script's first line "# ranks: 1 2 3 4" lists the process counts it runs
+# with (one test Python.<name>.np<N> each; default 2). mpi_serial_reference.py (python3, no MPI)
+# writes the serial results the others compare with: a fixture they require.
 find_program(HCS_PVBATCH pvbatch HINTS ${ParaView_PREFIX_PATH}/bin)
 file(GLOB mpi_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_*.py")
+list(REMOVE_ITEM mpi_tests "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_serial_reference.py")
 if(HCS_PVBATCH AND MPIEXEC_EXECUTABLE)
+  add_test(NAME Python.mpi_serial_reference
+    COMMAND /usr/bin/python3 "${CMAKE_CURRENT_SOURCE_DIR}/Python/mpi_serial_reference.py")
+  set_tests_properties(Python.mpi_serial_reference PROPERTIES
+    ENVIRONMENT "${hcs_py_env};PYTHONPATH=${hcs_pythonpath}" LABELS Python
+    FIXTURES_SETUP hcs_mpi_reference TIMEOUT 1200)
   foreach(script IN LISTS mpi_tests)
     get_filename_component(name "${script}" NAME_WE)
-    add_test(NAME Python.${name} COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe
-      -np 2 ${HCS_PVBATCH} --symmetric --force-offscreen-rendering "${script}")
-    set_tests_properties(Python.${name} PROPERTIES ENVIRONMENT "${hcs_py_env}" LABELS Python
-      TIMEOUT 300)
+    file(STRINGS "${script}" rank_line LIMIT_COUNT 1 REGEX "^# ranks:")
+    set(rank_counts 2)
+    if(rank_line)
+      string(REGEX REPLACE "^# ranks:[ ]*" "" rank_counts "${rank_line}")
+      separate_arguments(rank_counts)
+    endif()
+    foreach(ranks IN LISTS rank_counts)
+      add_test(NAME Python.${name}.np${ranks} COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root
+        --oversubscribe -np ${ranks} ${HCS_PVBATCH} --symmetric --force-offscreen-rendering
+        "${script}")
+      set_tests_properties(Python.${name}.np${ranks} PROPERTIES
+        ENVIRONMENT "${hcs_py_env};PYTHONPATH=${hcs_pythonpath}"
+        LABELS Python TIMEOUT 1200 FIXTURES_REQUIRED hcs_mpi_reference)
+    endforeach()
+  endforeach()
+endif()
+
+# Python/client_*.py: pvpython clients that start their own `mpiexec pvserver` and Connect().
+find_program(HCS_PVSERVER pvserver HINTS ${ParaView_PREFIX_PATH}/bin)
+file(GLOB client_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Python/client_*.py")
+if(HCS_PVSERVER AND HCS_PVBATCH AND MPIEXEC_EXECUTABLE)
+  foreach(script IN LISTS client_tests)
+    get_filename_component(name "${script}" NAME_WE)
+    add_test(NAME Python.${name} COMMAND ${HCS_PVPYTHON} --force-offscreen-rendering "${script}")
+    set_tests_properties(Python.${name} PROPERTIES
+      ENVIRONMENT "${hcs_py_env};HCS_MPIEXEC=${MPIEXEC_EXECUTABLE};HCS_PVSERVER=${HCS_PVSERVER}"
+      LABELS Python TIMEOUT 900 FIXTURES_REQUIRED hcs_mpi_reference)
   endforeach()
 endif()
 
