@@ -1,6 +1,6 @@
 """The GUI's way: pvpython starts `mpiexec -np 2 pvserver`, Connect()s to it, loads the plugin on
 the server, and smooths the gear read in pieces and redistributed by Redistribute DataSet. Both
-ranks hold cells (coloured by ProcessIds), and the fetched mesh is the serial run's bit for bit
+ranks hold points (coloured by ProcessIdScalars), and the fetched mesh is the serial run's bit for bit
 (every point, matched by its global id)."""
 import os
 import socket
@@ -30,7 +30,9 @@ log = open(log_path, "w")
 server = subprocess.Popen(
     [os.environ["HCS_MPIEXEC"], "--allow-run-as-root", "--oversubscribe", "-np", "2",
      os.environ["HCS_PVSERVER"], "--server-port=%d" % port, "--force-offscreen-rendering"],
-    stdout=log, stderr=subprocess.STDOUT)
+    stdout=log, stderr=subprocess.STDOUT,
+    # pvpython is itself an MPI singleton; its launcher variables would confuse mpiexec.
+    env={k: v for k, v in os.environ.items() if not k.startswith(("OMPI_", "PMIX_", "OPAL_"))})
 failures = []
 try:
     # pvserver says when it listens.
@@ -50,9 +52,12 @@ try:
                                               CADFileName=cases.cad_path("gear4"),
                                               NumberOfThreads=1,
                                               MaximumSweeps=cases.sweeps("gear4"))
-    ids = simple.ProcessIds(Input=smoother)
+    ids = simple.ProcessIdScalars(Input=smoother)
     ids.UpdatePipeline()
-    result = servermanager.Fetch(ids)  # the pieces of both ranks, appended
+    # The pieces of both ranks, appended on rank 0 and sent to the client. (Fetch(ids) alone
+    # brings rank 0's piece only with ParaView 5.11's unstructured grids.)
+    gather = servermanager.filters.ReductionFilter(Input=ids, PostGatherHelperName="vtkAppendFilter")
+    result = servermanager.Fetch(gather, 0)
 
     reference = vtkXMLUnstructuredGridReader()
     reference.SetFileName(cases.reference_path("gear4"))
@@ -63,13 +68,13 @@ try:
     gid = vtk_to_numpy(result.GetPointData().GetGlobalIds())
     xyz = vtk_to_numpy(result.GetPoints().GetData())
     par = vtk_to_numpy(result.GetPointData().GetArray("CADParametricCoordinates"))
-    process = vtk_to_numpy(result.GetCellData().GetArray("ProcessId"))
+    process = vtk_to_numpy(result.GetPointData().GetArray("ProcessId"))
     differing = np.count_nonzero(~(np.all(xyz == ref_xyz[gid], axis=1) &
                                    np.all(par == ref_par[gid], axis=1)))
     if ranks != 2:
         failures.append("the server has %d ranks, expected 2" % ranks)
     if set(np.unique(process)) != {0, 1}:
-        failures.append("cells on ranks %s, expected both" % np.unique(process))
+        failures.append("points on ranks %s, expected both" % np.unique(process))
     if differing:
         failures.append("%d points differ from the serial run" % differing)
     if len(np.unique(gid)) != ref.GetNumberOfPoints():
@@ -78,7 +83,7 @@ try:
     if result.GetNumberOfCells() != ref.GetNumberOfCells():
         failures.append("%d cells fetched, serial %d" % (result.GetNumberOfCells(),
                                                          ref.GetNumberOfCells()))
-    print("pvserver with %d ranks: cells per rank %s; %s" % (
+    print("pvserver with %d ranks: points per rank %s; %s" % (
         ranks, np.bincount(process.astype(int)),
         "; ".join(failures) or "bit-identical to serial"))
     simple.Disconnect()
