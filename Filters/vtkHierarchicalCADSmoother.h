@@ -26,8 +26,9 @@
  * Output port 1: a vtkTable with the convergence history, one row per sweep (row 0 = the input):
  * Sweep, Objective, Delta, MaximumDisplacement, MinimumQuality, MeanQuality, InvertedCount,
  * NodeVisits, MovedNodes, Seconds, Untangled, RejectedSteps, FullSweep (1: every node visited,
- * 0: an active-set sweep) and the wall seconds of the stages, CurveSeconds, SurfaceSeconds,
- * VolumeSeconds, EvaluationSeconds. The input is never modified.
+ * 0: an active-set sweep), the wall seconds of the stages, CurveSeconds, SurfaceSeconds,
+ * VolumeSeconds, EvaluationSeconds, and ExchangeSeconds (distributed runs: the sweep's wall time
+ * in the exchanges between ranks, the largest over the ranks). The input is never modified.
  *
  * Validation before smoothing: the classification must match the CAD model (tags in range,
  * vertex nodes on their vertex, parameters evaluating to the node within 1e-6 of the model
