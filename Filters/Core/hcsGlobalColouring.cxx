@@ -113,14 +113,18 @@ StageColouring ColourStage(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const std::vector<long long>& nodes,
   const PieceCollectives& collectives,
-  std::vector<int>& nodeColour)
+  std::vector<int>& nodeColour,
+  const std::vector<long long>* nodeIds)
 {
   const MeshPiece* piece = collectives.Piece();
   const auto count = static_cast<std::size_t>(mesh.NumberOfNodes());
   std::vector<std::uint64_t> priority(count);
   for (std::size_t n = 0; n < count; ++n)
   {
-    priority[n] = ColouringPriority(piece ? piece->NodeGlobalIds[n] : static_cast<long long>(n));
+    const long long id = nodeIds ? (*nodeIds)[n]
+                         : piece ? piece->NodeGlobalIds[n]
+                                 : static_cast<long long>(n);
+    priority[n] = ColouringPriority(id);
   }
   std::vector<long long> order = nodes;
   std::sort(order.begin(),
@@ -167,6 +171,7 @@ StageColouring ColourStage(const SmoothingMesh& mesh,
   std::vector<std::int64_t> sizes;
   for (std::size_t c = 0; c < result.Colours.size(); ++c)
   {
+    std::sort(result.Colours[c].begin(), result.Colours[c].end());
     sizes.push_back(static_cast<std::int64_t>(result.Colours[c].size()));
     for (const long long n : result.Colours[c])
     {

@@ -41,11 +41,16 @@ std::uint64_t ColouringPriority(long long id);
 /// Colours a stage: `nodes` are the piece's owned nodes of the stage (the whole stage in a
 /// serial run). No two nodes of a colour share a cell, over the whole mesh. `nodeColour` (one
 /// entry per mesh node) receives the colour of each stage node the piece holds, owned or copy;
-/// other entries are left as they are. Collective over the pieces.
+/// other entries are left as they are. Collective over the pieces. `nodeIds` (one per mesh
+/// node) are the ids the priorities mix: by default the piece's global ids, or in a serial run
+/// the node indices; a run on a renumbered mesh passes the ids from before the renumbering.
+/// Each colour lists its nodes in ascending index (memory order: the order of the visits
+/// within a colour does not change the result).
 StageColouring ColourStage(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const std::vector<long long>& nodes,
   const PieceCollectives& collectives,
-  std::vector<int>& nodeColour);
+  std::vector<int>& nodeColour,
+  const std::vector<long long>* nodeIds = nullptr);
 
 } // namespace hcs

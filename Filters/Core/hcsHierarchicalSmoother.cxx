@@ -334,7 +334,8 @@ public:
     const GeometryModel* geometry,
     const SmootherOptions& options,
     const StageNodes& nodes,
-    const PieceCollectives& collectives);
+    const PieceCollectives& collectives,
+    const std::vector<long long>& nodeIds);
   SmootherRun(const SmootherRun&) = delete;
   SmootherRun& operator=(const SmootherRun&) = delete;
 
@@ -363,7 +364,7 @@ public:
   bool Sweep(int sweep, bool full, SweepTally& tally, ProgressMeter& meter);
 
 private:
-  void ScheduleStages(const StageNodes& nodes);
+  void ScheduleStages(const StageNodes& nodes, const std::vector<long long>& nodeIds);
   void CloneGeometryPerThread(bool needGeometry);
   bool SmoothStage(int index,
     const StageSchedule& stage,
@@ -448,7 +449,8 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   const GeometryModel* geometry,
   const SmootherOptions& options,
   const StageNodes& nodes,
-  const PieceCollectives& collectives)
+  const PieceCollectives& collectives,
+  const std::vector<long long>& nodeIds)
   : Mesh_(mesh)
   , Geometry_(geometry)
   , Collectives_(collectives)
@@ -480,13 +482,13 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   {
     Brackets_ = CurveBrackets::Build(Mesh_, Topology_, *Geometry_, nodes.Curve);
   }
-  ScheduleStages(nodes);
+  ScheduleStages(nodes, nodeIds);
   CloneGeometryPerThread(nodes.NeedGeometry() || Planar_);
 }
 
 // The colours of every stage, the same on every piece of a distributed mesh
 // (hcsGlobalColouring.h), and the exchange of the copies after each colour.
-void SmootherRun::ScheduleStages(const StageNodes& nodes)
+void SmootherRun::ScheduleStages(const StageNodes& nodes, const std::vector<long long>& nodeIds)
 {
   const std::vector<long long>* lists[3] = { &nodes.Curve, &nodes.Surface, &nodes.Interior };
   const Stage kinds[3] = { Stage::Curve, Stage::Surface, Planar_ ? Stage::Plane : Stage::Volume };
@@ -497,7 +499,8 @@ void SmootherRun::ScheduleStages(const StageNodes& nodes)
   for (int s = 0; s < 3; ++s)
   {
     nodeColour.assign(static_cast<std::size_t>(Mesh_.NumberOfNodes()), -1);
-    StageColouring colouring = ColourStage(Mesh_, Topology_, *lists[s], Collectives_, nodeColour);
+    StageColouring colouring =
+      ColourStage(Mesh_, Topology_, *lists[s], Collectives_, nodeColour, &nodeIds);
     if (colouring.Rounds < 0)
     {
       Error_ = "the pieces of the distributed mesh disagree on the global node ids (the "
@@ -868,6 +871,31 @@ void MergeTally(const PieceCollectives& collectives, SweepTally& tally)
   tally.Rejected = counts[2];
 }
 
+// The boxes of the Hilbert curves: those of the whole mesh, over all pieces.
+MeshReordering::Boxes GlobalBoxes(const SmoothingMesh& mesh, const PieceCollectives& collectives)
+{
+  MeshReordering::Boxes boxes = MeshReordering::BoundingBoxes(mesh);
+  double lower[6];
+  double upper[6];
+  for (int i = 0; i < 3; ++i)
+  {
+    lower[i] = boxes.NodeLower[i];
+    lower[3 + i] = boxes.CellLower[i];
+    upper[i] = -boxes.NodeUpper[i];
+    upper[3 + i] = -boxes.CellUpper[i];
+  }
+  collectives.Minimum(lower, 6);
+  collectives.Minimum(upper, 6);
+  for (int i = 0; i < 3; ++i)
+  {
+    boxes.NodeLower[i] = lower[i];
+    boxes.CellLower[i] = lower[3 + i];
+    boxes.NodeUpper[i] = -upper[i];
+    boxes.CellUpper[i] = -upper[3 + i];
+  }
+  return boxes;
+}
+
 // Every reason the run is not a success: inverted cells left, not converged. Empty on success.
 std::string StatusMessage(const SmootherResult& result, const SmootherOptions& options)
 {
@@ -943,9 +971,20 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   }
 
   // Nodes and cells numbered along a Hilbert curve while the mesh is smoothed, for memory
-  // locality; the caller's numbering is restored on every way out (hcsMeshReordering.h).
-  const ScopedMeshReordering reordering(mesh);
-  SmootherRun run(mesh, Geometry_, Options_, CollectStageNodes(mesh, Options_, piece), collectives);
+  // locality; the caller's numbering is restored on every way out (hcsMeshReordering.h). The
+  // curves run through the whole mesh's boxes, the colouring mixes the ids from before: the
+  // renumbering leaves a distributed run bit-identical to the serial one.
+  const ScopedMeshReordering reordering(mesh, GlobalBoxes(mesh, collectives));
+  const MeshReordering& order = reordering.Reordering();
+  const MeshPiece renumbered =
+    piece ? piece->Renumbered(order.NewNodeIndices(), order.OldCellIndices()) : MeshPiece();
+  const PieceCollectives renumberedCollectives(piece ? &renumbered : nullptr);
+  SmootherRun run(mesh,
+    Geometry_,
+    Options_,
+    CollectStageNodes(mesh, Options_, piece ? &renumbered : nullptr),
+    renumberedCollectives,
+    piece ? renumbered.NodeGlobalIds : order.OldNodeIndices());
   if (!run.Error().empty())
   {
     result.Message = run.Error();
@@ -968,8 +1007,11 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     return result;
   };
 
-  ProgressMeter meter(
-    progress, Options_.MaximumSweeps, Options_.Tolerance, run.VisitsPerSweep(), collectives);
+  ProgressMeter meter(progress,
+    Options_.MaximumSweeps,
+    Options_.Tolerance,
+    run.VisitsPerSweep(),
+    renumberedCollectives);
   if (!meter.Start())
   {
     result.Aborted = true;

@@ -77,12 +77,13 @@ std::uint64_t HilbertKey(const double p[3], const double lower[3], const double 
   return key;
 }
 
-std::vector<long long> HilbertOrder(const double* points, long long count)
+void PointBounds(const double* points, long long count, double lower[3], double upper[3])
 {
-  double lower[3] = { std::numeric_limits<double>::infinity(),
-    std::numeric_limits<double>::infinity(),
-    std::numeric_limits<double>::infinity() };
-  double upper[3] = { -lower[0], -lower[1], -lower[2] };
+  for (int i = 0; i < 3; ++i)
+  {
+    lower[i] = std::numeric_limits<double>::infinity();
+    upper[i] = -std::numeric_limits<double>::infinity();
+  }
   for (long long n = 0; n < count; ++n)
   {
     for (int i = 0; i < 3; ++i)
@@ -91,6 +92,21 @@ std::vector<long long> HilbertOrder(const double* points, long long count)
       upper[i] = std::max(upper[i], points[3 * n + i]);
     }
   }
+}
+
+std::vector<long long> HilbertOrder(const double* points, long long count)
+{
+  double lower[3];
+  double upper[3];
+  PointBounds(points, count, lower, upper);
+  return HilbertOrder(points, count, lower, upper);
+}
+
+std::vector<long long> HilbertOrder(const double* points,
+  long long count,
+  const double lower[3],
+  const double upper[3])
+{
   std::vector<std::pair<std::uint64_t, long long>> keyed(static_cast<std::size_t>(count));
   for (long long n = 0; n < count; ++n)
   {

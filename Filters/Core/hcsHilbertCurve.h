@@ -19,4 +19,14 @@ std::uint64_t HilbertKey(const double p[3], const double lower[3], const double 
 /// the result is the index of the i-th point along the curve. Ties keep the input order.
 std::vector<long long> HilbertOrder(const double* points, long long count);
 
+/// The same through a given box: pieces of a distributed mesh pass the box of the whole mesh,
+/// so that any two points come in the same relative order on every piece.
+std::vector<long long> HilbertOrder(const double* points,
+  long long count,
+  const double lower[3],
+  const double upper[3]);
+
+/// The bounding box of `count` points (lower = +inf, upper = -inf when there are none).
+void PointBounds(const double* points, long long count, double lower[3], double upper[3]);
+
 } // namespace hcs

@@ -1,5 +1,6 @@
 #include "hcsMeshPiece.h"
 
+#include <initializer_list>
 #include <sstream>
 
 namespace hcs
@@ -66,6 +67,38 @@ std::string MeshPiece::Validate(const SmoothingMesh& mesh) const
     }
   }
   return {};
+}
+
+MeshPiece MeshPiece::Renumbered(const std::vector<long long>& newNode,
+  const std::vector<long long>& oldCell) const
+{
+  MeshPiece piece;
+  piece.Communicator = Communicator;
+  piece.NodeGlobalIds.resize(NodeGlobalIds.size());
+  piece.NodeOwned.resize(NodeOwned.size());
+  for (std::size_t n = 0; n < newNode.size(); ++n)
+  {
+    const auto to = static_cast<std::size_t>(newNode[n]);
+    piece.NodeGlobalIds[to] = NodeGlobalIds[n];
+    piece.NodeOwned[to] = NodeOwned[n];
+  }
+  piece.CellOwned.resize(CellOwned.size());
+  for (std::size_t c = 0; c < oldCell.size(); ++c)
+  {
+    piece.CellOwned[c] = CellOwned[static_cast<std::size_t>(oldCell[c])];
+  }
+  piece.Links = Links;
+  for (Link& link : piece.Links)
+  {
+    for (std::vector<long long>* nodes : { &link.Send, &link.Receive })
+    {
+      for (long long& n : *nodes)
+      {
+        n = newNode[static_cast<std::size_t>(n)];
+      }
+    }
+  }
+  return piece;
 }
 
 bool PieceCollectives::AllTrue(bool ok, std::string& message) const

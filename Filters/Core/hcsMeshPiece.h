@@ -74,6 +74,10 @@ struct MeshPiece
 
   /// Empty when the sizes and indices fit `mesh`; otherwise the first problem.
   std::string Validate(const SmoothingMesh& mesh) const;
+  /// This piece for its mesh renumbered (hcsMeshReordering.h): newNode[old] is the new index
+  /// of node `old`, oldCell[new] the old index of cell `new`. The links keep their order.
+  MeshPiece Renumbered(const std::vector<long long>& newNode,
+    const std::vector<long long>& oldCell) const;
 };
 
 /// The collective steps of a run: with a null piece (a serial run) every one is the identity.

@@ -90,20 +90,9 @@ void PermuteNodeArrays(SmoothingMesh& mesh, const std::vector<long long>& order,
   apply(mesh.Frozen, 1);
 }
 
-} // namespace
-
-MeshReordering MeshReordering::Compute(const SmoothingMesh& mesh)
+std::vector<double> CellCentroids(const SmoothingMesh& mesh)
 {
-  MeshReordering reordering;
-  const long long nodes = mesh.NumberOfNodes();
   const long long cells = mesh.NumberOfCells();
-  reordering.OldNode_ = HilbertOrder(mesh.Points.data(), nodes);
-  reordering.NewNode_.resize(static_cast<std::size_t>(nodes));
-  for (long long i = 0; i < nodes; ++i)
-  {
-    reordering
-      .NewNode_[static_cast<std::size_t>(reordering.OldNode_[static_cast<std::size_t>(i)])] = i;
-  }
   std::vector<double> centroids(3 * static_cast<std::size_t>(cells), 0.0);
   for (long long c = 0; c < cells; ++c)
   {
@@ -119,7 +108,39 @@ MeshReordering MeshReordering::Compute(const SmoothingMesh& mesh)
       }
     }
   }
-  reordering.OldCell_ = HilbertOrder(centroids.data(), cells);
+  return centroids;
+}
+
+} // namespace
+
+MeshReordering::Boxes MeshReordering::BoundingBoxes(const SmoothingMesh& mesh)
+{
+  Boxes boxes;
+  PointBounds(mesh.Points.data(), mesh.NumberOfNodes(), boxes.NodeLower, boxes.NodeUpper);
+  const std::vector<double> centroids = CellCentroids(mesh);
+  PointBounds(centroids.data(), mesh.NumberOfCells(), boxes.CellLower, boxes.CellUpper);
+  return boxes;
+}
+
+MeshReordering MeshReordering::Compute(const SmoothingMesh& mesh)
+{
+  return Compute(mesh, BoundingBoxes(mesh));
+}
+
+MeshReordering MeshReordering::Compute(const SmoothingMesh& mesh, const Boxes& boxes)
+{
+  MeshReordering reordering;
+  const long long nodes = mesh.NumberOfNodes();
+  reordering.OldNode_ = HilbertOrder(mesh.Points.data(), nodes, boxes.NodeLower, boxes.NodeUpper);
+  reordering.NewNode_.resize(static_cast<std::size_t>(nodes));
+  for (long long i = 0; i < nodes; ++i)
+  {
+    reordering
+      .NewNode_[static_cast<std::size_t>(reordering.OldNode_[static_cast<std::size_t>(i)])] = i;
+  }
+  const std::vector<double> centroids = CellCentroids(mesh);
+  reordering.OldCell_ =
+    HilbertOrder(centroids.data(), mesh.NumberOfCells(), boxes.CellLower, boxes.CellUpper);
   return reordering;
 }
 

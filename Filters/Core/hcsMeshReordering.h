@@ -22,9 +22,25 @@ namespace hcs
 class MeshReordering
 {
 public:
+  /// The boxes the Hilbert curves run through: of the nodes, and of the cell centroids.
+  struct Boxes
+  {
+    double NodeLower[3];
+    double NodeUpper[3];
+    double CellLower[3];
+    double CellUpper[3];
+  };
+  /// The boxes of `mesh` itself.
+  static Boxes BoundingBoxes(const SmoothingMesh& mesh);
+
   /// The Hilbert orders of the nodes and cells of `mesh` (which must pass
-  /// ValidateSmoothingMesh).
+  /// ValidateSmoothingMesh), through the mesh's own boxes.
   static MeshReordering Compute(const SmoothingMesh& mesh);
+  /// Through given boxes. Why: on a piece of a distributed mesh, through the boxes of the whole
+  /// mesh, any two cells come in the same relative order on every piece and in the serial run
+  /// (ties keep the input order, which the pieces agree on), so the cells around a node are
+  /// summed in one order everywhere and the result stays bit-identical to the serial run's.
+  static MeshReordering Compute(const SmoothingMesh& mesh, const Boxes& boxes);
 
   /// Renumbers `mesh` (the mesh Compute() was given) into the new order.
   void Apply(SmoothingMesh& mesh) const;
@@ -49,8 +65,12 @@ class ScopedMeshReordering
 {
 public:
   explicit ScopedMeshReordering(SmoothingMesh& mesh)
+    : ScopedMeshReordering(mesh, MeshReordering::BoundingBoxes(mesh))
+  {
+  }
+  ScopedMeshReordering(SmoothingMesh& mesh, const MeshReordering::Boxes& boxes)
     : Mesh_(mesh)
-    , Reordering_(MeshReordering::Compute(mesh))
+    , Reordering_(MeshReordering::Compute(mesh, boxes))
   {
     Reordering_.Apply(Mesh_);
   }
