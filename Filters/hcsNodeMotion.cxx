@@ -48,8 +48,8 @@ void AddNodeMotionArrays(vtkPoints* input,
     displacement->SetTypedTuple(p, d);
     // An unmoved node keeps its coordinates bit for bit (float inputs convert exactly).
     const bool moved = d[0] != 0.0 || d[1] != 0.0 || d[2] != 0.0;
-    const int d = dimension[static_cast<std::size_t>(p)];
-    stage->SetValue(p, moved ? static_cast<int>(StageOfNode(d, meshDimension)) : 0);
+    const int entity = dimension[static_cast<std::size_t>(p)];
+    stage->SetValue(p, moved ? static_cast<int>(StageOfNode(entity, meshDimension)) : 0);
   }
   out->AddArray(stage);
   out->SetVectors(displacement);
