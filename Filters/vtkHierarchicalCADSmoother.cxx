@@ -693,6 +693,10 @@ void vtkHierarchicalCADSmoother::WriteStatus(const hcs::SmootherResult& result,
   sweeps->SetName("SmootherSweeps");
   sweeps->InsertNextValue(result.History.empty() ? 0 : result.History.back().Sweep);
   output->GetFieldData()->AddArray(sweeps);
+  vtkNew<vtkIntArray> colours;
+  colours->SetName("SmootherColours"); // colours of a sweep: exchange rounds of a distributed one
+  colours->InsertNextValue(result.Colours);
+  output->GetFieldData()->AddArray(colours);
   vtkNew<vtkStringArray> message;
   message->SetName("SmootherMessage");
   message->InsertNextValue(result.Message.empty() ? "converged, untangled" : result.Message);
@@ -738,7 +742,8 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
     "SurfaceSeconds",
     "VolumeSeconds",
     "EvaluationSeconds",
-    "ExchangeSeconds" };
+    "ExchangeSeconds",
+    "ExchangeValues" };
   for (const char* name : columns)
   {
     vtkNew<vtkDoubleArray> column;
@@ -766,7 +771,8 @@ void vtkHierarchicalCADSmoother::WriteHistory(const hcs::SmootherResult& result,
       s.SurfaceSeconds,
       s.VolumeSeconds,
       s.EvaluationSeconds,
-      s.ExchangeSeconds };
+      s.ExchangeSeconds,
+      static_cast<double>(s.ExchangeValues) };
     for (std::size_t k = 0; k < std::size(values); ++k)
     {
       vtkDoubleArray::SafeDownCast(history->GetColumn(k))

@@ -20,15 +20,17 @@
  * `Displacement` (smoothed minus input position, the active vectors) and `SmoothingStage` (the
  * stage that moved the node: 1 curves, 2 surfaces, 3 volume, 0 not moved); field data
  * `SmootherConverged`, `SmootherUntangled` (no cell left inverted; independent of converged),
- * `SmootherInvertedCells`, `SmootherSweeps`, `SmootherMessage` and `CADFileName` (the model
- * used). Inverted cells left raise a warning, and so do smoothed cells with a NaN quality. The
- * points are replaced by double-precision points.
+ * `SmootherInvertedCells`, `SmootherSweeps`, `SmootherColours` (colours of a sweep over the
+ * stages), `SmootherMessage` and `CADFileName` (the model used). Inverted cells left raise a
+ * warning, and so do smoothed cells with a NaN quality. The points are replaced by
+ * double-precision points.
  * Output port 1: a vtkTable with the convergence history, one row per sweep (row 0 = the input):
  * Sweep, Objective, Delta, MaximumDisplacement, MinimumQuality, MeanQuality, InvertedCount,
  * NodeVisits, MovedNodes, Seconds, Untangled, RejectedSteps, FullSweep (1: every node visited,
  * 0: an active-set sweep), the wall seconds of the stages, CurveSeconds, SurfaceSeconds,
- * VolumeSeconds, EvaluationSeconds, and ExchangeSeconds (distributed runs: the sweep's wall time
- * in the exchanges between ranks, the largest over the ranks). The input is never modified.
+ * VolumeSeconds, EvaluationSeconds, ExchangeSeconds (distributed runs: the sweep's wall time in
+ * the exchanges between ranks, the largest over the ranks) and ExchangeValues (distributed runs:
+ * doubles the ranks sent each other in the sweep, summed). The input is never modified.
  *
  * Validation before smoothing: the classification must match the CAD model (tags in range,
  * vertex nodes on their vertex, parameters evaluating to the node within 1e-6 of the model

@@ -358,6 +358,18 @@ public:
   const std::string& Error() const { return Error_; }
   /// This piece's time in the exchanges so far.
   double ExchangeSeconds() const { return Exchange_.Seconds(); }
+  /// Values this piece sent so far.
+  long long ExchangeValues() const { return Exchange_.ValuesSent(); }
+  /// Colours of a sweep over the stages.
+  int Colours() const
+  {
+    std::size_t colours = 0;
+    for (const StageSchedule& stage : Stages_)
+    {
+      colours += stage.Colours.size();
+    }
+    return static_cast<int>(colours);
+  }
 
   /// Algorithm 1's loop body: the curve, surface and interior stages; every node when `full`,
   /// else only the active ones (SmootherOptions::ActiveSetFraction). False when aborted.
@@ -1006,6 +1018,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
       result.Aborted ? result.Message + (status.empty() ? "" : "; " + status) : status;
     return result;
   };
+  result.Colours = run.Colours();
 
   ProgressMeter meter(progress,
     Options_.MaximumSweeps,
@@ -1023,6 +1036,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   {
     SweepTally tally;
     const double exchangeBefore = run.ExchangeSeconds();
+    const long long valuesBefore = run.ExchangeValues();
     if (!run.Sweep(sweep, full, tally, meter))
     {
       result.Aborted = true;
@@ -1045,6 +1059,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     record.VolumeSeconds = tally.StageSeconds[2];
     record.ExchangeSeconds =
       piece ? collectives.Maximum(run.ExchangeSeconds() - exchangeBefore) : 0.0;
+    record.ExchangeValues = collectives.Sum(run.ExchangeValues() - valuesBefore);
     delta = run.ChooseDelta(state);
     run.ChooseCellRules();
     record.EvaluationSeconds = SecondsSince(evaluation);

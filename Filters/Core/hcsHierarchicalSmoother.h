@@ -94,6 +94,9 @@ struct SweepRecord
   /// Distributed runs: wall time of the sweep spent in the exchanges after the colours (waiting
   /// for the neighbours included), the largest over the pieces. 0 in a serial run.
   double ExchangeSeconds = 0.0;
+  /// Distributed runs: doubles the pieces sent each other in the sweep's exchanges, summed over
+  /// the pieces (what the scaling model of Documentation/distributed.md reads). 0 in a serial run.
+  long long ExchangeValues = 0;
 };
 
 struct SmootherResult
@@ -106,6 +109,9 @@ struct SmootherResult
   long long InitialInverted = 0; ///< cells of the input not proved valid
   long long FinalInverted = 0;   ///< cells of the output not proved valid
   std::vector<SweepRecord> History;
+  /// Colours of a sweep, over the three stages (the same on every piece): a distributed sweep
+  /// exchanges the interface nodes after each of them.
+  int Colours = 0;
   /// Empty when converged and untangled; otherwise every reason, e.g. "3 cells are still
   /// inverted (the input had 12)", "not converged after ...", invalid input, abort.
   std::string Message;
