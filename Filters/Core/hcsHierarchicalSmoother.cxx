@@ -435,6 +435,19 @@ private:
   std::string Error_;
 };
 
+// The topology of a piece, with its copies' local sizes (hence the reference measures of the
+// cells around them) taken from their owners, who hold all their cells.
+SmoothingTopology PieceTopology(const SmoothingMesh& mesh, const PieceCollectives& collectives)
+{
+  SmoothingTopology topology = SmoothingTopology::Build(mesh);
+  if (collectives.Distributed())
+  {
+    collectives.CopyToGhosts(topology.LocalSize);
+    ComputeCellReferenceMeasures(mesh, topology);
+  }
+  return topology;
+}
+
 // Planar meshes: the in-plane coordinates of one frame for the whole mesh.
 const double* WorkingCoordinates(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
@@ -468,7 +481,7 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   , Collectives_(collectives)
   , Exchange_(collectives.Piece())
   , Planar_(mesh.Dimension == 2)
-  , Topology_(SmoothingTopology::Build(mesh))
+  , Topology_(PieceTopology(mesh, collectives))
   , Objective_(mesh,
       Topology_,
       WorkingCoordinates(mesh, Topology_, geometry, collectives, Frame_, PlaneCoordinates_),

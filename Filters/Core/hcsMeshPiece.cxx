@@ -33,6 +33,37 @@ std::string CheckLinkNodes(const MeshPiece& piece,
   return {};
 }
 
+template<class T>
+void CopyToGhostsOf(const MeshPiece* piece, std::vector<T>& perNode)
+{
+  if (!piece)
+  {
+    return;
+  }
+  std::vector<int> neighbours;
+  std::vector<std::vector<double>> send;
+  std::vector<std::vector<double>> receive;
+  for (const MeshPiece::Link& link : piece->Links)
+  {
+    neighbours.push_back(link.Piece);
+    send.emplace_back();
+    for (const long long n : link.Send)
+    {
+      send.back().push_back(static_cast<double>(perNode[static_cast<std::size_t>(n)]));
+    }
+    receive.emplace_back(link.Receive.size());
+  }
+  piece->Communicator->Exchange(neighbours, send, receive);
+  for (std::size_t k = 0; k < piece->Links.size(); ++k)
+  {
+    const std::vector<long long>& copies = piece->Links[k].Receive;
+    for (std::size_t i = 0; i < copies.size(); ++i)
+    {
+      perNode[static_cast<std::size_t>(copies[i])] = static_cast<T>(receive[k][i]);
+    }
+  }
+}
+
 } // namespace
 
 std::string MeshPiece::Validate(const SmoothingMesh& mesh) const
@@ -162,32 +193,12 @@ void PieceCollectives::Sum(ExactSum& partial) const
 
 void PieceCollectives::CopyToGhosts(std::vector<int>& perNode) const
 {
-  if (!Piece_)
-  {
-    return;
-  }
-  std::vector<int> neighbours;
-  std::vector<std::vector<double>> send;
-  std::vector<std::vector<double>> receive;
-  for (const MeshPiece::Link& link : Piece_->Links)
-  {
-    neighbours.push_back(link.Piece);
-    send.emplace_back();
-    for (const long long n : link.Send)
-    {
-      send.back().push_back(perNode[static_cast<std::size_t>(n)]);
-    }
-    receive.emplace_back(link.Receive.size());
-  }
-  Piece_->Communicator->Exchange(neighbours, send, receive);
-  for (std::size_t k = 0; k < Piece_->Links.size(); ++k)
-  {
-    const std::vector<long long>& copies = Piece_->Links[k].Receive;
-    for (std::size_t i = 0; i < copies.size(); ++i)
-    {
-      perNode[static_cast<std::size_t>(copies[i])] = static_cast<int>(receive[k][i]);
-    }
-  }
+  CopyToGhostsOf(Piece_, perNode);
+}
+
+void PieceCollectives::CopyToGhosts(std::vector<double>& perNode) const
+{
+  CopyToGhostsOf(Piece_, perNode);
 }
 
 void PieceCollectives::Minimum(double* values, int count) const

@@ -100,6 +100,7 @@ public:
   void SumIntegers(std::int64_t* values, int count) const;
   /// Sets every copy's entry of `perNode` (one entry per node) to its owner's.
   void CopyToGhosts(std::vector<int>& perNode) const;
+  void CopyToGhosts(std::vector<double>& perNode) const;
   /// Replaces every piece's partial sum by the exact sum of all of them.
   void Sum(ExactSum& partial) const;
   void Minimum(double* values, int count) const;

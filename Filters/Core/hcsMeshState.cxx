@@ -147,12 +147,12 @@ MeshState EvaluateMeshState(const SmoothingMesh& mesh,
   state.Inverted = total.Inverted;
   if (total.Cells > 0)
   {
-    const auto count = static_cast<double>(total.Cells);
+    const auto cellCount = static_cast<double>(total.Cells);
     state.MinimumDeterminant = total.MinimumDeterminant;
     state.MinimumRelativeDeterminant = total.MinimumRelativeDeterminant;
     state.MinimumQuality = total.MinimumQuality;
-    state.MeanQuality = total.SumQuality.Value() / count;
-    const double mean = total.SumMeasure.Value() / count;
+    state.MeanQuality = total.SumQuality.Value() / cellCount;
+    const double mean = total.SumMeasure.Value() / cellCount;
     state.ReferenceDeterminant = mean > 0.0 ? mean : 1.0;
   }
   return state;

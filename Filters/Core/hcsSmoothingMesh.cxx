@@ -258,6 +258,13 @@ SmoothingTopology SmoothingTopology::Build(const SmoothingMesh& mesh)
     const double size = count[n] > 0 ? sum[n] / count[n] : 0.0;
     topology.LocalSize[n] = size > 0.0 ? size : fallback;
   }
+  ComputeCellReferenceMeasures(mesh, topology);
+  return topology;
+}
+
+void ComputeCellReferenceMeasures(const SmoothingMesh& mesh, SmoothingTopology& topology)
+{
+  const auto cells = static_cast<std::size_t>(mesh.NumberOfCells());
   topology.CellReferenceMeasure.resize(cells);
   for (std::size_t c = 0; c < cells; ++c)
   {
@@ -273,7 +280,6 @@ SmoothingTopology SmoothingTopology::Build(const SmoothingMesh& mesh)
     topology.CellReferenceMeasure[c] =
       ElementDimension(type) == 2 ? relative * relative : relative * relative * relative;
   }
-  return topology;
 }
 
 } // namespace hcs

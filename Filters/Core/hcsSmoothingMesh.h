@@ -92,4 +92,8 @@ struct SmoothingTopology
   static SmoothingTopology Build(const SmoothingMesh& mesh);
 };
 
+/// Fills topology.CellReferenceMeasure from topology.LocalSize (SmoothingTopology::Build calls
+/// it; a piece of a distributed mesh calls it again once its copies have their owners' sizes).
+void ComputeCellReferenceMeasures(const SmoothingMesh& mesh, SmoothingTopology& topology);
+
 } // namespace hcs
