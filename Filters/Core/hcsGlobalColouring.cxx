@@ -14,123 +14,179 @@ namespace
 constexpr int NotInStage = -1;
 constexpr int Waiting = -2;
 
-// The smallest colour none of the coloured neighbours of node n has, or -1 when a neighbour of
-// higher priority is still waiting (n must wait for it).
-int FreeColour(const SmoothingMesh& mesh,
-  const SmoothingTopology& topology,
-  long long n,
-  const std::vector<int>& state,
-  const std::vector<std::uint64_t>& priority,
-  std::vector<long long>& usedBy)
+// Visits the distinct nodes sharing a cell with a node (itself excluded).
+class Neighbours
 {
-  const auto i = static_cast<std::size_t>(n);
-  for (long long k = topology.NodeCellOffsets[i]; k < topology.NodeCellOffsets[i + 1]; ++k)
+public:
+  Neighbours(const SmoothingMesh& mesh, const SmoothingTopology& topology)
+    : Mesh_(mesh)
+    , Topology_(topology)
+    , Stamp_(static_cast<std::size_t>(mesh.NumberOfNodes()), -1)
   {
-    const auto cell = static_cast<std::size_t>(topology.NodeCells[static_cast<std::size_t>(k)]);
-    for (long long a = mesh.CellOffsets[cell]; a < mesh.CellOffsets[cell + 1]; ++a)
+  }
+
+  template<class Visit>
+  void ForEach(long long n, Visit visit)
+  {
+    ++Pass_;
+    const auto i = static_cast<std::size_t>(n);
+    for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
     {
-      const auto m = static_cast<std::size_t>(mesh.CellConnectivity[static_cast<std::size_t>(a)]);
-      const int c = state[m];
-      if (c == Waiting && m != i && priority[m] > priority[i])
+      const auto cell = static_cast<std::size_t>(Topology_.NodeCells[static_cast<std::size_t>(k)]);
+      for (long long a = Mesh_.CellOffsets[cell]; a < Mesh_.CellOffsets[cell + 1]; ++a)
       {
-        return -1;
-      }
-      if (c >= 0)
-      {
-        if (static_cast<std::size_t>(c) >= usedBy.size())
+        const long long m = Mesh_.CellConnectivity[static_cast<std::size_t>(a)];
+        if (m != n && Stamp_[static_cast<std::size_t>(m)] != Pass_)
         {
-          usedBy.resize(static_cast<std::size_t>(c) + 1, -1);
+          Stamp_[static_cast<std::size_t>(m)] = Pass_;
+          visit(m);
         }
-        usedBy[static_cast<std::size_t>(c)] = n;
       }
     }
   }
-  std::size_t c = 0;
-  while (c < usedBy.size() && usedBy[c] == n)
-  {
-    ++c;
-  }
-  return static_cast<int>(c);
-}
 
-// Jones-Plassmann rounds: colour every owned node whose higher-priority neighbours are all
-// coloured, in decreasing priority, then refresh the copies' states; until no piece waits.
-// Returns the number of rounds, or -1 when a round coloured nothing anywhere: with consistent
-// global ids the node of highest priority still waiting is always ready, so that only happens
-// when the pieces disagree on the ids (rather than waiting forever).
+private:
+  const SmoothingMesh& Mesh_;
+  const SmoothingTopology& Topology_;
+  std::vector<long long> Stamp_;
+  long long Pass_ = 0;
+};
+
+// Jones-Plassmann rounds. A waiting owned node is ready when none of its neighbours earlier in
+// the order waits; each round colours the ready nodes (and those they release), then refreshes
+// the copies' states, whose new colours release more. With every neighbour earlier in the order
+// coloured first, a node takes the smallest colour they leave free: the sequential greedy
+// colour. Returns the rounds, or -1 when a round coloured nothing anywhere: with consistent
+// global ids the earliest waiting node is always ready, so that only happens when the pieces
+// disagree on the ids (rather than waiting forever).
 int ColourInRounds(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
-  std::vector<long long> waiting,
-  const std::vector<std::uint64_t>& priority,
+  const std::vector<long long>& owned,
+  const std::vector<ColouringRank>& rank,
   const PieceCollectives& collectives,
   std::vector<int>& state)
 {
-  std::vector<long long> usedBy;
-  std::vector<long long> still;
-  int rounds = 0;
   collectives.CopyToGhosts(state);
-  long long before = -1;
-  for (long long left = collectives.Sum(static_cast<long long>(waiting.size())); left > 0;
-       left = collectives.Sum(static_cast<long long>(waiting.size())))
+  const auto count = static_cast<std::size_t>(mesh.NumberOfNodes());
+  Neighbours neighbours(mesh, topology);
+  std::vector<int> earlier(count, 0); // neighbours earlier in the order still waiting
+  std::vector<long long> ready;
+  for (const long long n : owned)
   {
-    if (left == before)
-    {
-      return -1;
-    }
-    before = left;
-    still.clear();
-    for (const long long n : waiting)
-    {
-      const int c = FreeColour(mesh, topology, n, state, priority, usedBy);
-      if (c < 0)
+    neighbours.ForEach(n,
+      [&](long long m)
       {
-        still.push_back(n);
+        const auto j = static_cast<std::size_t>(m);
+        earlier[static_cast<std::size_t>(n)] +=
+          state[j] == Waiting && rank[j] < rank[static_cast<std::size_t>(n)] ? 1 : 0;
+      });
+    if (earlier[static_cast<std::size_t>(n)] == 0)
+    {
+      ready.push_back(n);
+    }
+  }
+  const MeshPiece& piece = *collectives.Piece();
+  std::vector<long long> waitingCopies;
+  for (std::size_t m = 0; m < count; ++m)
+  {
+    if (state[m] == Waiting && !piece.OwnsNode(static_cast<long long>(m)))
+    {
+      waitingCopies.push_back(static_cast<long long>(m));
+    }
+  }
+  // Node n now has its colour: its later waiting owned neighbours have one fewer to wait on.
+  auto release = [&](long long n)
+  {
+    neighbours.ForEach(n,
+      [&](long long m)
+      {
+        const auto j = static_cast<std::size_t>(m);
+        if (state[j] == Waiting && piece.OwnsNode(m) &&
+            rank[static_cast<std::size_t>(n)] < rank[j] && --earlier[j] == 0)
+        {
+          ready.push_back(m);
+        }
+      });
+  };
+  std::vector<long long> usedBy; // usedBy[c] == n: colour c is taken by a neighbour of n
+  long long waiting = static_cast<long long>(owned.size());
+  int rounds = 0;
+  for (long long left = collectives.Sum(waiting); left > 0;)
+  {
+    while (!ready.empty())
+    {
+      const long long n = ready.back();
+      ready.pop_back();
+      neighbours.ForEach(n,
+        [&](long long m)
+        {
+          const int c = state[static_cast<std::size_t>(m)];
+          if (c >= 0)
+          {
+            usedBy.resize(std::max(usedBy.size(), static_cast<std::size_t>(c) + 1), -1);
+            usedBy[static_cast<std::size_t>(c)] = n;
+          }
+        });
+      std::size_t c = 0;
+      while (c < usedBy.size() && usedBy[c] == n)
+      {
+        ++c;
+      }
+      state[static_cast<std::size_t>(n)] = static_cast<int>(c);
+      --waiting;
+      release(n);
+    }
+    collectives.CopyToGhosts(state);
+    ++rounds;
+    std::size_t kept = 0;
+    for (const long long m : waitingCopies)
+    {
+      if (state[static_cast<std::size_t>(m)] >= 0)
+      {
+        release(m);
       }
       else
       {
-        state[static_cast<std::size_t>(n)] = c;
+        waitingCopies[kept++] = m;
       }
     }
-    waiting.swap(still);
-    collectives.CopyToGhosts(state);
-    ++rounds;
+    waitingCopies.resize(kept);
+    const long long before = left;
+    left = collectives.Sum(waiting);
+    if (left == before && left > 0)
+    {
+      return -1;
+    }
   }
   return rounds;
 }
 
 } // namespace
 
-std::uint64_t ColouringPriority(long long id)
-{
-  // The finalizer of SplitMix64: odd multiplications and xor-shifts, each invertible.
-  std::uint64_t z = static_cast<std::uint64_t>(id) + 0x9E3779B97F4A7C15ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
 StageColouring ColourStage(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const std::vector<long long>& nodes,
   const PieceCollectives& collectives,
   std::vector<int>& nodeColour,
-  const std::vector<long long>* nodeIds)
+  const std::vector<ColouringRank>* ranks)
 {
   const MeshPiece* piece = collectives.Piece();
   const auto count = static_cast<std::size_t>(mesh.NumberOfNodes());
-  std::vector<std::uint64_t> priority(count);
-  for (std::size_t n = 0; n < count; ++n)
+  std::vector<ColouringRank> byId;
+  if (!ranks)
   {
-    const long long id = nodeIds ? (*nodeIds)[n]
-                         : piece ? piece->NodeGlobalIds[n]
-                                 : static_cast<long long>(n);
-    priority[n] = ColouringPriority(id);
+    byId.resize(count);
+    for (std::size_t n = 0; n < count; ++n)
+    {
+      byId[n].Id = piece ? piece->NodeGlobalIds[n] : static_cast<long long>(n);
+    }
   }
+  const std::vector<ColouringRank>& rank = ranks ? *ranks : byId;
   std::vector<long long> order = nodes;
   std::sort(order.begin(),
     order.end(),
-    [&priority](long long a, long long b)
-    { return priority[static_cast<std::size_t>(a)] > priority[static_cast<std::size_t>(b)]; });
+    [&rank](long long a, long long b)
+    { return rank[static_cast<std::size_t>(a)] < rank[static_cast<std::size_t>(b)]; });
 
   StageColouring result;
   if (!piece)
@@ -144,7 +200,7 @@ StageColouring ColourStage(const SmoothingMesh& mesh,
     {
       state[static_cast<std::size_t>(n)] = Waiting;
     }
-    result.Rounds = ColourInRounds(mesh, topology, order, priority, collectives, state);
+    result.Rounds = ColourInRounds(mesh, topology, order, rank, collectives, state);
     int colours = 0;
     for (int& c : state)
     {

@@ -3,15 +3,22 @@
 // Why: Gauss-Seidel visits the colours one after the other, so the colouring decides the
 // result. For a run on any number of pieces to reproduce the serial run bit for bit, the
 // colouring must be a function of the mesh alone, not of how it is split. It is the greedy
-// colouring of hcsNodeColouring.h taken in the order of decreasing priority, where a node's
-// priority is a fixed bijective mix of its global id (in a serial run, its index).
+// colouring of hcsNodeColouring.h taken in a fixed order of the nodes, ColouringRank: the
+// smoother passes the Hilbert keys of the node positions through the whole mesh's box, ties
+// broken by global id. That is the order in which the serial smoother colours its renumbered
+// mesh (hcsMeshReordering.h), so a partitioned run gives the very result of a serial run, and
+// the one the serial smoother gave before it knew of pieces (the colouring order decides which
+// local minimum a tangled mesh reaches: Fig. 1's triangles untangle well in the curve's order,
+// and badly in a random one).
 //
-// Why mixed ids: on a piece, a node can take its colour once its higher-priority neighbours
-// have theirs, some of which live on other pieces; the pieces then exchange the new colours of
-// their interface nodes and go on (Jones and Plassmann's parallel form of the greedy colouring,
-// which gives exactly the greedy result). With priorities that look random, chains of nodes
-// waiting on each other across pieces are short and a few rounds suffice; in the order of the
-// ids as a mesher numbers them, the pieces would wait on each other for hundreds of rounds.
+// On pieces (Jones and Plassmann's parallel form of the greedy colouring, which gives exactly
+// the greedy result): a node takes its colour once all its neighbours earlier in the order have
+// theirs; some live on other pieces, so the pieces colour what they can, exchange the colours
+// of their interface nodes and go on, round after round. A node waits on a count of earlier
+// neighbours still uncoloured, so a round costs the work of the nodes it colours (not a scan of
+// all that wait) plus one exchange of the interface nodes' states. In the curve's order the
+// chains of nodes waiting on each other cross the interfaces many times: the colouring takes
+// many rounds (tens to thousands, see Documentation/distributed.md), once per run.
 #pragma once
 
 #include "hcsMeshPiece.h"
@@ -22,6 +29,18 @@
 
 namespace hcs
 {
+
+/// A node's place in the colouring order (smaller: coloured earlier). The same for a node and
+/// its copies on every piece.
+struct ColouringRank
+{
+  std::uint64_t Key = 0; ///< e.g. the Hilbert key of the node's position
+  long long Id = 0;      ///< global id (in a serial run, the id the node had in the input)
+  bool operator<(const ColouringRank& other) const
+  {
+    return Key != other.Key ? Key < other.Key : Id < other.Id;
+  }
+};
 
 struct StageColouring
 {
@@ -35,22 +54,18 @@ struct StageColouring
   int Rounds = 0;
 };
 
-/// The priority of a node of global id `id` (a bijection of the 64-bit integers).
-std::uint64_t ColouringPriority(long long id);
-
 /// Colours a stage: `nodes` are the piece's owned nodes of the stage (the whole stage in a
 /// serial run). No two nodes of a colour share a cell, over the whole mesh. `nodeColour` (one
 /// entry per mesh node) receives the colour of each stage node the piece holds, owned or copy;
-/// other entries are left as they are. Collective over the pieces. `nodeIds` (one per mesh
-/// node) are the ids the priorities mix: by default the piece's global ids, or in a serial run
-/// the node indices; a run on a renumbered mesh passes the ids from before the renumbering.
-/// Each colour lists its nodes in ascending index (memory order: the order of the visits
-/// within a colour does not change the result).
+/// other entries are left as they are. Collective over the pieces. `ranks` (one per mesh node)
+/// give the order; by default key 0 and the piece's global ids (in a serial run, the node
+/// indices). Each colour lists its nodes in ascending index (memory order: the order of the
+/// visits within a colour does not change the result).
 StageColouring ColourStage(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const std::vector<long long>& nodes,
   const PieceCollectives& collectives,
   std::vector<int>& nodeColour,
-  const std::vector<long long>* nodeIds = nullptr);
+  const std::vector<ColouringRank>* ranks = nullptr);
 
 } // namespace hcs

@@ -4,6 +4,7 @@
 #include "hcsCertificateRule.h"
 #include "hcsCurveBracket.h"
 #include "hcsGlobalColouring.h"
+#include "hcsHilbertCurve.h"
 #include "hcsLocalObjective.h"
 #include "hcsMeshReordering.h"
 #include "hcsMeshState.h"
@@ -335,7 +336,7 @@ public:
     const SmootherOptions& options,
     const StageNodes& nodes,
     const PieceCollectives& collectives,
-    const std::vector<long long>& nodeIds);
+    const std::vector<ColouringRank>& ranks);
   SmootherRun(const SmootherRun&) = delete;
   SmootherRun& operator=(const SmootherRun&) = delete;
 
@@ -376,7 +377,7 @@ public:
   bool Sweep(int sweep, bool full, SweepTally& tally, ProgressMeter& meter);
 
 private:
-  void ScheduleStages(const StageNodes& nodes, const std::vector<long long>& nodeIds);
+  void ScheduleStages(const StageNodes& nodes, const std::vector<ColouringRank>& ranks);
   void CloneGeometryPerThread(bool needGeometry);
   bool SmoothStage(int index,
     const StageSchedule& stage,
@@ -475,7 +476,7 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   const SmootherOptions& options,
   const StageNodes& nodes,
   const PieceCollectives& collectives,
-  const std::vector<long long>& nodeIds)
+  const std::vector<ColouringRank>& ranks)
   : Mesh_(mesh)
   , Geometry_(geometry)
   , Collectives_(collectives)
@@ -507,13 +508,13 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   {
     Brackets_ = CurveBrackets::Build(Mesh_, Topology_, *Geometry_, nodes.Curve);
   }
-  ScheduleStages(nodes, nodeIds);
+  ScheduleStages(nodes, ranks);
   CloneGeometryPerThread(nodes.NeedGeometry() || Planar_);
 }
 
 // The colours of every stage, the same on every piece of a distributed mesh
 // (hcsGlobalColouring.h), and the exchange of the copies after each colour.
-void SmootherRun::ScheduleStages(const StageNodes& nodes, const std::vector<long long>& nodeIds)
+void SmootherRun::ScheduleStages(const StageNodes& nodes, const std::vector<ColouringRank>& ranks)
 {
   const std::vector<long long>* lists[3] = { &nodes.Curve, &nodes.Surface, &nodes.Interior };
   const Stage kinds[3] = { Stage::Curve, Stage::Surface, Planar_ ? Stage::Plane : Stage::Volume };
@@ -525,7 +526,7 @@ void SmootherRun::ScheduleStages(const StageNodes& nodes, const std::vector<long
   {
     nodeColour.assign(static_cast<std::size_t>(Mesh_.NumberOfNodes()), -1);
     StageColouring colouring =
-      ColourStage(Mesh_, Topology_, *lists[s], Collectives_, nodeColour, &nodeIds);
+      ColourStage(Mesh_, Topology_, *lists[s], Collectives_, nodeColour, &ranks);
     if (colouring.Rounds < 0)
     {
       Error_ = "the pieces of the distributed mesh disagree on the global node ids (the "
@@ -921,6 +922,21 @@ MeshReordering::Boxes GlobalBoxes(const SmoothingMesh& mesh, const PieceCollecti
   return boxes;
 }
 
+// The colouring order (hcsGlobalColouring.h): the Hilbert keys of the nodes through the whole
+// mesh's node box, the order of the renumbering, with its ties broken by the ids from before it.
+std::vector<ColouringRank> ColouringRanks(const SmoothingMesh& mesh,
+  const MeshReordering::Boxes& boxes,
+  const std::vector<long long>& ids)
+{
+  std::vector<ColouringRank> ranks(static_cast<std::size_t>(mesh.NumberOfNodes()));
+  for (std::size_t n = 0; n < ranks.size(); ++n)
+  {
+    ranks[n].Key = HilbertKey(mesh.Points.data() + 3 * n, boxes.NodeLower, boxes.NodeUpper);
+    ranks[n].Id = ids[n];
+  }
+  return ranks;
+}
+
 // Every reason the run is not a success: inverted cells left, not converged. Empty on success.
 std::string StatusMessage(const SmootherResult& result, const SmootherOptions& options)
 {
@@ -997,9 +1013,10 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
 
   // Nodes and cells numbered along a Hilbert curve while the mesh is smoothed, for memory
   // locality; the caller's numbering is restored on every way out (hcsMeshReordering.h). The
-  // curves run through the whole mesh's boxes, the colouring mixes the ids from before: the
-  // renumbering leaves a distributed run bit-identical to the serial one.
-  const ScopedMeshReordering reordering(mesh, GlobalBoxes(mesh, collectives));
+  // curves run through the whole mesh's boxes, and the colouring follows the nodes' curve: a
+  // distributed run is bit-identical to the serial one.
+  const MeshReordering::Boxes boxes = GlobalBoxes(mesh, collectives);
+  const ScopedMeshReordering reordering(mesh, boxes);
   const MeshReordering& order = reordering.Reordering();
   const MeshPiece renumbered =
     piece ? piece->Renumbered(order.NewNodeIndices(), order.OldCellIndices()) : MeshPiece();
@@ -1009,7 +1026,7 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
     Options_,
     CollectStageNodes(mesh, Options_, piece ? &renumbered : nullptr),
     renumberedCollectives,
-    piece ? renumbered.NodeGlobalIds : order.OldNodeIndices());
+    ColouringRanks(mesh, boxes, piece ? renumbered.NodeGlobalIds : order.OldNodeIndices()));
   if (!run.Error().empty())
   {
     result.Message = run.Error();
