@@ -627,12 +627,17 @@ bool SmootherRun::SmoothStage(int index,
 
 // Distributed runs: the copies of the nodes the colour moved on other pieces take their new
 // values (a no-op in a serial run), and so does what derives from them: their in-plane
-// coordinates, and the step guard's states of the cells around them, stored as the owner's
-// guard stored them when it moved the node (the same evaluation at the same coordinates).
+// coordinates, the step guard's states of the cells around them, stored as the owner's guard
+// stored them when it moved the node (the same evaluation at the same coordinates), and the
+// active-set marks around them, where the owner's visit marked its own piece (the displacement
+// is worked out here as MoveNode worked it out there, from the same values).
 void SmootherRun::RefreshCopies(int stage, int colour)
 {
-  for (const long long n : Exchange_.AfterColour(stage, colour, Mesh_))
+  const std::vector<long long>& updated = Exchange_.AfterColour(stage, colour, Mesh_);
+  const std::vector<double>& before = Exchange_.PreviousPoints();
+  for (std::size_t k = 0; k < updated.size(); ++k)
   {
+    const long long n = updated[k];
     const double* point = Mesh_.Points.data() + 3 * n;
     if (Planar_)
     {
@@ -641,6 +646,15 @@ void SmootherRun::RefreshCopies(int stage, int colour)
     if (Options_.GuaranteeValidity)
     {
       StepGuard(Objective_, Topology_, Cells_, Rules_, n).Commit(point);
+    }
+    const double dx = point[0] - before[3 * k];
+    const double dy = point[1] - before[3 * k + 1];
+    const double dz = point[2] - before[3 * k + 2];
+    const double displacement =
+      std::sqrt(dx * dx + dy * dy + dz * dz) / Topology_.LocalSize[static_cast<std::size_t>(n)];
+    if (displacement > ActiveThreshold_)
+    {
+      MarkNeighbourhood(n);
     }
   }
 }

@@ -48,6 +48,7 @@ void PieceExchange::Plan(int stage, int colours, const std::vector<int>& nodeCol
 const std::vector<long long>& PieceExchange::AfterColour(int stage, int colour, SmoothingMesh& mesh)
 {
   Updated_.clear();
+  Previous_.clear();
   if (!Piece_ || static_cast<std::size_t>(stage) >= Stages_.size())
   {
     return Updated_;
@@ -99,6 +100,8 @@ const std::vector<long long>& PieceExchange::AfterColour(int stage, int colour, 
     for (const long long n : receive[k])
     {
       const auto i = static_cast<std::size_t>(n);
+      Previous_.insert(
+        Previous_.end(), mesh.Points.begin() + 3 * i, mesh.Points.begin() + 3 * i + 3);
       std::copy(values, values + 3, mesh.Points.begin() + 3 * i);
       std::copy(values + 3, values + width, mesh.NodeParameters.begin() + 2 * i);
       values += width;

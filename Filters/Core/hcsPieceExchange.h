@@ -42,6 +42,9 @@ public:
   /// writes the received ones into mesh.Points / mesh.NodeParameters. Returns the copies that
   /// were updated (so that derived data, like in-plane coordinates, can follow).
   const std::vector<long long>& AfterColour(int stage, int colour, SmoothingMesh& mesh);
+  /// The xyz the copies AfterColour updated had before (3 per copy, in its order): the
+  /// receiver works out how far the owner moved them (the active set marks on it).
+  const std::vector<double>& PreviousPoints() const { return Previous_; }
 
   /// Values sent by this piece so far (for the benchmark's communication volume).
   long long ValuesSent() const { return ValuesSent_; }
@@ -52,6 +55,7 @@ private:
   const MeshPiece* Piece_;
   std::vector<StagePlan> Stages_;
   std::vector<long long> Updated_;
+  std::vector<double> Previous_;
   std::vector<int> Neighbours_;
   std::vector<std::size_t> Active_; ///< the links of the current colour's message
   std::vector<std::vector<double>> SendBuffers_;

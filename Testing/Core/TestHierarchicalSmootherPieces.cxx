@@ -105,6 +105,7 @@ struct Case
   bool RandomCells = false;
   int (*Owner)(const std::vector<int>&, long long) = LowestPiece;
   int Threads = 1;
+  double ActiveSetFraction = 0.0;
 };
 
 void ExpectPiecesMatchSerial(const hcs::GeometryModel& model,
@@ -115,6 +116,7 @@ void ExpectPiecesMatchSerial(const hcs::GeometryModel& model,
   hcs::SmootherOptions options;
   options.MaximumSweeps = sweeps;
   options.Threads = 1;
+  options.ActiveSetFraction = c.ActiveSetFraction;
   hcs::SmoothingMesh serial = input;
   const hcs::SmootherResult serialResult = hcs::HierarchicalSmoother(&model, options).Run(serial);
   ASSERT_FALSE(serialResult.History.empty()) << serialResult.Message;
@@ -159,6 +161,21 @@ TEST(HierarchicalSmootherPieces, HexahedraWithThreadsInsideThePieces)
   hcs::SmoothingMesh input = hcs_test::MakeCubeMesh(n, false);
   hcs_test::RandomizeOnEntities(input, model, 1.0 / n, 0.45, 0.45, 0.9, 5);
   ExpectPiecesMatchSerial(model, input, { 2, true, SomePiece, 2 });
+}
+
+TEST(HierarchicalSmootherPieces, ActiveSetSweepsMatchTheSerialRun)
+{
+  // A node is revisited when a neighbour moved, and on a piece that neighbour may be a copy
+  // moved by another piece: the pieces must mark the same nodes as the serial run.
+  hcs_test::AnalyticModel model = hcs_test::MakeUnitCubeModel();
+  const int n = 5;
+  hcs::SmoothingMesh input = hcs_test::MakeCubeMesh(n, true);
+  hcs_test::RandomizeOnEntities(input, model, 1.0 / n, 0.45, 0.45, 0.9, 31);
+  for (const bool random : { false, true })
+  {
+    SCOPED_TRACE(random ? "random pieces" : "slabs");
+    ExpectPiecesMatchSerial(model, input, { 3, random, SomePiece, 1, 1.0 }, 30);
+  }
 }
 
 TEST(HierarchicalSmootherPieces, PlanarQuadrilateralsShareOnePlaneFrame)
