@@ -57,7 +57,7 @@ struct FaceKey
 
 } // namespace
 
-std::string CheckBoundaryClassification(const SmoothingMesh& mesh)
+std::string CheckBoundaryClassification(const SmoothingMesh& mesh, const MeshPiece* piece)
 {
   std::vector<FaceKey> faces;
   for (long long c = 0; c < mesh.NumberOfCells(); ++c)
@@ -96,7 +96,7 @@ std::string CheckBoundaryClassification(const SmoothingMesh& mesh)
       {
         const auto n = static_cast<std::size_t>(node);
         if (node < 0 || reported[n] != 0 || mesh.IsFrozen(node) ||
-            mesh.NodeDimension[n] < mesh.Dimension)
+            (piece && !piece->OwnsNode(node)) || mesh.NodeDimension[n] < mesh.Dimension)
         {
           continue;
         }

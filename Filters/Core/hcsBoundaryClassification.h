@@ -7,10 +7,13 @@
 // node marked interior ended at radius 1.044 instead of 1), silently. That is an input error,
 // reported before the run with the node's index.
 //
-// Frozen nodes (ghost nodes of a distributed piece, pinned nodes) are exempt: the boundary of a
-// piece is not the boundary of the mesh, and they never move.
+// Frozen nodes (ghost nodes of a distributed piece, pinned nodes) are exempt, and so are the
+// copies of other pieces' nodes on a piece of a distributed mesh: the boundary of a piece is
+// not the boundary of the mesh (the outer nodes of its ghost layer lie on it), and each node is
+// checked by its owner, which holds all its cells.
 #pragma once
 
+#include "hcsMeshPiece.h"
 #include "hcsSmoothingMesh.h"
 
 #include <string>
@@ -22,6 +25,7 @@ namespace hcs
 /// mesh) has a dimension below the mesh's; otherwise one line naming the first such node, one
 /// of its boundary faces' cell and how many nodes are affected. The mesh must pass
 /// ValidateSmoothingMesh. Cost: one sort of the cells' faces.
-std::string CheckBoundaryClassification(const SmoothingMesh& mesh);
+std::string CheckBoundaryClassification(const SmoothingMesh& mesh,
+  const MeshPiece* piece = nullptr);
 
 } // namespace hcs

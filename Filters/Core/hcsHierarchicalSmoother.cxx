@@ -1004,15 +1004,15 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   result.Message = ValidateSmoothingMesh(mesh);
   if (result.Message.empty())
   {
-    result.Message = CheckBoundaryClassification(mesh);
-  }
-  if (result.Message.empty())
-  {
     result.Message = CheckOptions(Options_);
   }
   if (result.Message.empty() && piece)
   {
     result.Message = piece->Validate(mesh);
+  }
+  if (result.Message.empty())
+  {
+    result.Message = CheckBoundaryClassification(mesh, piece);
   }
   if (!collectives.AllTrue(result.Message.empty(), result.Message))
   {
