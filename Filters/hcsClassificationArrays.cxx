@@ -8,6 +8,8 @@
 #include <vtkPointData.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace hcs
@@ -92,6 +94,27 @@ ClassificationArrays SelectClassificationArrays(vtkAlgorithm* algorithm, vtkData
     *slots[role] = array;
   }
   return result;
+}
+
+//------------------------------------------------------------------------------------------------
+bool ClassificationToIntegers(vtkDataArray* array, std::vector<int>& out, std::string& error)
+{
+  const vtkIdType n = array->GetNumberOfTuples();
+  out.resize(static_cast<std::size_t>(n));
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const double value = array->GetComponent(i, 0);
+    if (!(std::floor(value) == value) || std::abs(value) > std::numeric_limits<int>::max())
+    {
+      std::ostringstream message;
+      message << "point " << i << " has " << array->GetName() << " = " << value
+              << ", which is not an integer";
+      error = message.str();
+      return false;
+    }
+    out[static_cast<std::size_t>(i)] = static_cast<int>(value);
+  }
+  return true;
 }
 
 } // namespace hcs

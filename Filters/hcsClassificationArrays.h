@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 class vtkAlgorithm;
 class vtkDataArray;
@@ -33,5 +34,10 @@ extern const char* const ClassificationArrayNames[3];
 
 /// Resolves input arrays 0..2 of `algorithm` on the point data of `input` (rules above).
 ClassificationArrays SelectClassificationArrays(vtkAlgorithm* algorithm, vtkDataSet* input);
+
+/// Copies a one-component classification array (dimension or tag) into ints. A value that is
+/// not an integer (2.5 in a float array) is a corrupt classification, not something to round:
+/// false, with `error` naming the point and the value.
+bool ClassificationToIntegers(vtkDataArray* array, std::vector<int>& out, std::string& error);
 
 } // namespace hcs

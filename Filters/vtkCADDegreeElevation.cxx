@@ -1,5 +1,6 @@
 #include "vtkCADDegreeElevation.h"
 
+#include "hcsClassificationArrays.h"
 #include "hcsDegreeElevation.h"
 #include "hcsGridConversion.h"
 #include "hcsNodeClassification.h"
@@ -32,26 +33,6 @@ vtkStandardNewMacro(vtkCADDegreeElevation);
 
 namespace
 {
-// One-component classification array as integers; false for a non-integer value.
-bool ToIntegers(vtkDataArray* array, std::vector<int>& out, std::string& error)
-{
-  out.resize(static_cast<std::size_t>(array->GetNumberOfTuples()));
-  for (vtkIdType i = 0; i < array->GetNumberOfTuples(); ++i)
-  {
-    const double value = array->GetComponent(i, 0);
-    if (!(std::floor(value) == value) || std::abs(value) > std::numeric_limits<int>::max())
-    {
-      std::ostringstream message;
-      message << "point " << i << " has " << array->GetName() << " = " << value
-              << ", which is not an integer";
-      error = message.str();
-      return false;
-    }
-    out[static_cast<std::size_t>(i)] = static_cast<int>(value);
-  }
-  return true;
-}
-
 // The output grid's point data: the classification of every node, and every other input
 // point array interpolated at the new nodes from their sources.
 void WritePointData(vtkUnstructuredGrid* input,
@@ -211,8 +192,8 @@ int vtkCADDegreeElevation::RequestData(vtkInformation*,
   }
   hcs::SmoothingMesh mesh;
   std::string error;
-  if (!ToIntegers(arrays[0], mesh.NodeDimension, error) ||
-      !ToIntegers(arrays[1], mesh.NodeTag, error))
+  if (!hcs::ClassificationToIntegers(arrays[0], mesh.NodeDimension, error) ||
+      !hcs::ClassificationToIntegers(arrays[1], mesh.NodeTag, error))
   {
     vtkErrorMacro("Invalid CAD classification: " << error << ".");
     return 0;

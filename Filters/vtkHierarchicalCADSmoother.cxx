@@ -49,28 +49,6 @@ vtkCxxSetObjectMacro(vtkHierarchicalCADSmoother, Controller, vtkMultiProcessCont
 
 namespace
 {
-/// Copies a one-component classification array into ints, rejecting values that are not
-/// integers (a float array holding 2.5 is a corrupt classification, not something to round).
-bool ToIntegers(vtkDataArray* array, std::vector<int>& out, std::string& error)
-{
-  const vtkIdType n = array->GetNumberOfTuples();
-  out.resize(static_cast<std::size_t>(n));
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    const double value = array->GetComponent(i, 0);
-    if (!(std::floor(value) == value) || std::abs(value) > std::numeric_limits<int>::max())
-    {
-      std::ostringstream message;
-      message << "point " << i << " has " << array->GetName() << " = " << value
-              << ", which is not an integer";
-      error = message.str();
-      return false;
-    }
-    out[static_cast<std::size_t>(i)] = static_cast<int>(value);
-  }
-  return true;
-}
-
 const char* ArrayName(vtkDataArray* array, const char* fallback)
 {
   return array && array->GetName() ? array->GetName() : fallback;
@@ -345,8 +323,8 @@ bool vtkHierarchicalCADSmoother::ReadClassification(Work& work)
 
   hcs::SmoothingMesh& mesh = work.Mesh;
   std::string error;
-  if (!ToIntegers(dimensionArray, mesh.NodeDimension, error) ||
-      !ToIntegers(tagArray, mesh.NodeTag, error))
+  if (!hcs::ClassificationToIntegers(dimensionArray, mesh.NodeDimension, error) ||
+      !hcs::ClassificationToIntegers(tagArray, mesh.NodeTag, error))
   {
     vtkErrorMacro("Invalid CAD classification: " << error << ".");
     return false;
