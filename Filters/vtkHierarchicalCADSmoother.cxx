@@ -154,7 +154,6 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
     return 0;
   }
   WriteOutput(work, output);
-  this->ReportStatus(output);
   // The history is global: rank 0 shows it, the others give its columns without rows (so that
   // ParaView, which appends the ranks' tables, shows it once).
   WriteHistory(work.Partition->Rank() == 0 ? work.Result : hcs::SmootherResult(),
@@ -679,24 +678,6 @@ void vtkHierarchicalCADSmoother::WriteStatus(const hcs::SmootherResult& result,
   message->SetName("SmootherMessage");
   message->InsertNextValue(result.Message.empty() ? "converged, untangled" : result.Message);
   output->GetFieldData()->AddArray(message);
-}
-
-//------------------------------------------------------------------------------------------------
-void vtkHierarchicalCADSmoother::ReportStatus(vtkUnstructuredGrid* output)
-{
-  // ParaView shows warnings in its output window: a NaN quality must not pass for a result.
-  vtkDataArray* quality = output->GetCellData()->GetArray("Quality");
-  vtkDataArray* distortion = output->GetCellData()->GetArray("Distortion");
-  long long undefined = 0;
-  for (vtkIdType c = 0; quality && distortion && c < quality->GetNumberOfTuples(); ++c)
-  {
-    // Cells outside the smoothed dimension have NaN in both arrays by design.
-    undefined += std::isnan(quality->GetTuple1(c)) && !std::isnan(distortion->GetTuple1(c));
-  }
-  if (undefined > 0)
-  {
-    vtkWarningMacro(<< undefined << " smoothed cells have no defined quality (NaN).");
-  }
 }
 
 //------------------------------------------------------------------------------------------------

@@ -271,8 +271,6 @@ private:
   /// Port 0: the input with the smoothed points and parameters, quality arrays and status.
   static void WriteOutput(const Work& work, vtkUnstructuredGrid* output);
   static void WriteStatus(const hcs::SmootherResult& result, vtkUnstructuredGrid* output);
-  /// A warning when smoothed cells have no defined quality.
-  void ReportStatus(vtkUnstructuredGrid* output);
   /// Port 1: one row per sweep.
   static void WriteHistory(const hcs::SmootherResult& result, vtkTable* history);
   /// The Last* values: a failed request until RecordRun says otherwise.

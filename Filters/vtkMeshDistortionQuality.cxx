@@ -229,6 +229,20 @@ int vtkMeshDistortionQuality::RequestData(vtkInformation*,
 
   const hcs::MeshQuality quality = hcs::EvaluateMeshQuality(mesh, this->Delta);
   this->UpdateProgress(0.8);
+  // A measured cell whose quality is NaN (a point that is not finite, or so far out that the
+  // Jacobian overflows) must not pass for a result: the statistics would hide it.
+  long long undefined = 0;
+  for (std::size_t i = 0; i < cells.CellIds.size(); ++i)
+  {
+    undefined += counted[i] && std::isnan(quality.Quality[i]);
+  }
+  undefined = collectives.Sum(undefined);
+  if (undefined > 0 && communicator.Piece() == 0) // once, not once per rank
+  {
+    vtkWarningMacro(<< undefined
+                    << " cells have no defined quality (NaN): a point coordinate that is not "
+                       "finite, or too large for the cell to be measured.");
+  }
 
   auto qualityArray = CellArray("Quality", numberOfCells, NaN);
   auto distortionArray = CellArray("Distortion", numberOfCells, NaN);

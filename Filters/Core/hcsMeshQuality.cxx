@@ -112,6 +112,28 @@ QualityStatistics ComputeQualityStatistics(const double* quality,
   return stats;
 }
 
+namespace
+{
+bool AllFinite(const double* values, int count)
+{
+  return std::all_of(values, values + count, [](double v) { return std::isfinite(v); });
+}
+
+ElementQuality UndefinedQuality()
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ElementQuality quality{};
+  quality.Distortion = nan;
+  quality.Quality = nan;
+  quality.MinimumScaledJacobian = nan;
+  quality.MinimumDeterminant = nan;
+  // Not proved valid, which is what Inverted means (and what the step guard must assume).
+  quality.Inverted = true;
+  quality.Validity = JacobianVerdict::Undecided;
+  return quality;
+}
+} // namespace
+
 MeshQuality EvaluateMeshQuality(const MeshView& mesh, double delta)
 {
   MeshQuality result;
@@ -136,8 +158,14 @@ MeshQuality EvaluateMeshQuality(const MeshView& mesh, double delta)
     const ElementType type = mesh.Types[c];
     GatherCellCoordinates(mesh, c, X);
     const ReferenceElement& ref = CellReferenceElement(mesh, c);
-    const ElementQuality quality = EvaluateElementQuality(ref, X);
-    if (delta > 0.0)
+    ElementQuality quality = EvaluateElementQuality(ref, X);
+    if (!AllFinite(X, 3 * static_cast<int>(mesh.Offsets[c + 1] - mesh.Offsets[c])))
+    {
+      // A NaN or infinite coordinate makes every comparison false: the cell would pass for
+      // inverted (or for valid) with a made-up value. It has no quality.
+      quality = UndefinedQuality();
+    }
+    if (delta > 0.0 && !std::isnan(quality.Quality))
     {
       result.Distortion[c] = ElementDistortion(ref, X, delta);
       result.Quality[c] = quality.Inverted ? 0.0 : 1.0 / result.Distortion[c];

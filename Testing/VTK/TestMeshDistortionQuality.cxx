@@ -919,6 +919,35 @@ TEST(MeshDistortionQuality, EmptyInput)
   EXPECT_TRUE(std::isnan(result.Table->GetValueByName(0, "Mean").ToDouble()));
 }
 
+// Cells that cannot be measured (a NaN coordinate; coordinates of 1e300, whose determinant
+// overflows) get NaN quality and one warning counting them, not a silent NaN in the statistics.
+TEST(MeshDistortionQuality, UndefinedQualityIsReported)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> unit = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  std::vector<double> huge = unit;
+  for (double& x : huge)
+  {
+    x *= 1e300;
+  }
+  std::vector<double> notFinite = unit;
+  notFinite[4] = nan;
+  auto grid = MakeGrid({ { VTK_TETRA, unit }, { VTK_TETRA, huge }, { VTK_TETRA, notFinite } });
+  const FilterResult result = RunFilter(grid);
+  const std::vector<double> quality = CellValues(result.Mesh, "Quality");
+  ASSERT_EQ(quality.size(), 3u);
+  EXPECT_TRUE(std::isfinite(quality[0]));
+  EXPECT_TRUE(std::isnan(quality[1]));
+  EXPECT_TRUE(std::isnan(quality[2]));
+  EXPECT_EQ(result.Warnings, 1);
+  EXPECT_NE(result.LastWarning.find("2 cells have no defined quality"), std::string::npos)
+    << result.LastWarning;
+
+  // A measurable mesh gives no such warning.
+  const FilterResult valid = RunFilter(MakeGrid({ { VTK_TETRA, unit } }));
+  EXPECT_EQ(valid.Warnings, 0) << valid.LastWarning;
+}
+
 // Table 1 on the Data meshes: the inverted counts documented in Data/README.md, and the same
 // cells as recomputed here from the signed corner areas against +z (the face normal).
 TEST(MeshDistortionQuality, Fig1FaceStatistics)
