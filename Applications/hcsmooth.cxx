@@ -20,6 +20,7 @@
 #include <vtkDataArray.h>
 #include <vtkDelimitedTextWriter.h>
 #include <vtkFieldData.h>
+#include <vtkLogger.h>
 #include <vtkNew.h>
 #include <vtkOutputWindow.h>
 #include <vtkSmartPointer.h>
@@ -178,6 +179,20 @@ public:
   }
 };
 
+/// True while the progress line lacks its newline: an error printed then starts a line of its
+/// own instead of being glued to "smoothing:  40.0 %".
+bool ProgressLineOpen = false;
+
+/// Ends the progress line, if one is open, before a message.
+void EndProgressLine()
+{
+  if (ProgressLineOpen)
+  {
+    std::fprintf(stderr, "\n");
+    ProgressLineOpen = false;
+  }
+}
+
 /// Prints progress on one line of stderr, at most every half second.
 class ProgressPrinter : public vtkCommand
 {
@@ -193,9 +208,10 @@ public:
     }
     this->Last = now;
     std::fprintf(stderr, "\rsmoothing: %5.1f %%", 100.0 * fraction);
+    ProgressLineOpen = true;
     if (fraction >= 1.0)
     {
-      std::fprintf(stderr, "\n");
+      EndProgressLine();
     }
   }
   std::chrono::steady_clock::time_point Last{};
@@ -686,6 +702,9 @@ int Run(const Options& o)
   }
   vtkNew<OutputWindow> window;
   vtkOutputWindow::SetInstance(window);
+  // VTK also logs every error to stderr through vtkLogger, executive dumps included: the
+  // window above already prints each message once, as "hcsmooth: error: ...".
+  vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
   if (const int code = CheckPaths(o); code >= 0)
   {
     return code;
@@ -773,10 +792,12 @@ int main(int argc, char* argv[])
   }
   catch (const std::bad_alloc&)
   {
+    EndProgressLine();
     std::cerr << "hcsmooth: error: out of memory (a corrupt input with absurd sizes?)\n";
   }
   catch (const std::exception& e)
   {
+    EndProgressLine();
     std::cerr << "hcsmooth: error: " << e.what() << "\n";
   }
   return Failure;

@@ -39,6 +39,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -86,6 +87,11 @@ std::string DescribeCurrentException()
   catch (const std::string& message)
   {
     return message.empty() ? std::string("gmsh error") : message;
+  }
+  catch (const std::bad_alloc&)
+  {
+    return "out of memory (a mesh too large for this process, or a corrupt file with absurd "
+           "sizes)";
   }
   catch (const std::exception& e)
   {

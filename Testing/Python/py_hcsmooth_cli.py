@@ -201,6 +201,38 @@ for args, what in (([fifo_mesh, "--cad", step], "FIFO input"),
           "%s: %d %s" % (what, result.returncode, result.stderr[-200:]))
     check(time.time() - started < 60, "%s answered at once" % what)
 
+# Out of memory: under a shrinking address-space limit a run either completes, cannot even load
+# its libraries (the loader's exit 127), or fails with "out of memory" (exit 1, no output, no
+# temporary file left), while reading (libgmsh's bad_alloc) or while smoothing; never a signal. The limits span the window in which the libraries load
+# but the propeller's smoothing does not fit, wherever this machine puts it.
+import resource
+
+propeller = os.path.join(data, "propeller.msh")
+oom_output = os.path.join(out_dir, "cli_oom.vtu")
+outcomes = []
+for megabytes in range(200, 520, 20):
+    if os.path.exists(oom_output):
+        os.remove(oom_output)
+    limit = megabytes << 20
+
+    def limited(limit=limit):
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+
+    result = subprocess.run([binary, propeller, "--cad", os.path.join(data, "propeller.step"),
+                             "-o", oom_output, "--max-sweeps", "1"], capture_output=True,
+                            text=True, timeout=600, preexec_fn=limited)
+    outcomes.append((megabytes, result.returncode))
+    check(result.returncode >= 0, "%d MiB: killed by signal %d" % (megabytes, -result.returncode))
+    if result.returncode == 1:
+        check("out of memory" in result.stderr,
+              "%d MiB: exit 1 says out of memory: %s" % (megabytes, result.stderr[-300:]))
+        check(not os.path.exists(oom_output), "%d MiB: no output after out of memory" % megabytes)
+    if result.returncode == 0:
+        break  # larger limits succeed as well
+print("address-space limit (MiB) -> exit code:", outcomes)
+check(any(code == 1 for _, code in outcomes),
+      "some limit between 200 and 500 MiB runs out of memory: %s" % outcomes)
+
 check(not leftovers(), "no temporary files left: %s" % leftovers())
 
 if failures:
