@@ -358,15 +358,27 @@ class ForkServer:
             cls.local.server = ForkServer(binary)
         return cls.local.server
 
-    def run(self, args, timeout, stderr_file):
-        """(returncode as subprocess gives it: negative for a signal, None for a hang, stderr)."""
+    def ask(self, line):
+        """The server's answer to one request line, [] when the server is gone."""
         if self.process is None or self.process.poll() is not None:
             self.process = subprocess.Popen([self.binary], stdin=subprocess.PIPE,
                                             stdout=subprocess.PIPE, text=True)
+        try:
+            self.process.stdin.write(line + "\n")
+            self.process.stdin.flush()
+            return self.process.stdout.readline().split()
+        except BrokenPipeError:
+            return []
+
+    def run(self, args, timeout, stderr_file):
+        """(returncode as subprocess gives it: negative for a signal, None for a hang, stderr)."""
         line = "\t".join([stderr_file, str(timeout), str(MEMORY_LIMIT[0])] + args[1:])
-        self.process.stdin.write(line + "\n")
-        self.process.stdin.flush()
-        answer = self.process.stdout.readline().split()
+        answer = self.ask(line)
+        if not answer:
+            # The server itself died (its libraries were rebuilt under it, say), not the
+            # mutant's child: a fresh server runs the mutant again.
+            self.process = None
+            answer = self.ask(line)
         with open(stderr_file, "rb") as f:
             stderr = f.read().decode("utf-8", "replace")
         os.remove(stderr_file)
