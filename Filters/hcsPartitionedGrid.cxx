@@ -51,18 +51,24 @@ long long Bits(double x)
   return bits;
 }
 
-// Up to 8 node ids of one cell, sorted, and in cell order: the canonical cell key.
+// The canonical cell key: the ids of a cell's first (up to) 8 nodes, sorted and in cell order,
+// with its node count and type. A linear cell has at most 8 nodes; a Lagrange cell lists its
+// corners first (VTK's order), and its corners already determine it: the key needs no more,
+// and keeping it a fixed-size value keeps the sort free of allocations.
 struct CellKey
 {
-  std::array<long long, 8> Sorted{};
-  std::array<long long, 8> Ordered{};
-  int Count = 0;
+  static constexpr int Capacity = 8;
+  std::array<long long, Capacity> Sorted{};
+  std::array<long long, Capacity> Ordered{};
+  int Nodes = 0; ///< all nodes of the cell
+  int Count = 0; ///< the nodes in the key: min(Nodes, Capacity)
   int Type = 0;
 
   CellKey(const SmoothingMesh& mesh, const std::vector<long long>& ids, long long c)
   {
     const auto begin = mesh.CellOffsets[static_cast<std::size_t>(c)];
-    Count = static_cast<int>(mesh.CellOffsets[static_cast<std::size_t>(c) + 1] - begin);
+    Nodes = static_cast<int>(mesh.CellOffsets[static_cast<std::size_t>(c) + 1] - begin);
+    Count = std::min(Nodes, Capacity);
     for (int a = 0; a < Count; ++a)
     {
       Ordered[static_cast<std::size_t>(a)] =
@@ -74,7 +80,7 @@ struct CellKey
   }
   bool SameNodes(const CellKey& other) const
   {
-    return Count == other.Count &&
+    return Nodes == other.Nodes &&
            std::equal(Sorted.begin(), Sorted.begin() + Count, other.Sorted.begin());
   }
   bool operator<(const CellKey& other) const
@@ -88,9 +94,9 @@ struct CellKey
         return Sorted[static_cast<std::size_t>(a)] < other.Sorted[static_cast<std::size_t>(a)];
       }
     }
-    if (Count != other.Count)
+    if (Nodes != other.Nodes)
     {
-      return Count < other.Count;
+      return Nodes < other.Nodes;
     }
     for (int a = 0; a < Count; ++a)
     {
