@@ -136,6 +136,20 @@ std::string MessageText(const char* vtkMessage)
   return text;
 }
 
+/// True while the progress line lacks its newline: an error printed then starts a line of its
+/// own instead of being glued to "smoothing:  40.0 %".
+bool ProgressLineOpen = false;
+
+/// Ends the progress line, if one is open, before a message.
+void EndProgressLine()
+{
+  if (ProgressLineOpen)
+  {
+    std::fprintf(stderr, "\n");
+    ProgressLineOpen = false;
+  }
+}
+
 /// Prints the errors and warnings of an algorithm as "hcsmooth: error: ..." and counts them.
 class MessagePrinter : public vtkCommand
 {
@@ -145,6 +159,7 @@ public:
   {
     const bool error = event == vtkCommand::ErrorEvent;
     this->Errors += error ? 1 : 0;
+    EndProgressLine();
     std::cerr << "hcsmooth: " << (error ? "error: " : "warning: ")
               << MessageText(static_cast<const char*>(data)) << "\n";
   }
@@ -170,6 +185,7 @@ public:
       return;
     }
     const MessageTypes type = this->GetCurrentMessageType();
+    EndProgressLine();
     std::cerr << "hcsmooth: "
               << (type == MESSAGE_TYPE_ERROR ? "error: "
                    : type == MESSAGE_TYPE_WARNING || type == MESSAGE_TYPE_GENERIC_WARNING
@@ -178,20 +194,6 @@ public:
               << MessageText(text) << "\n";
   }
 };
-
-/// True while the progress line lacks its newline: an error printed then starts a line of its
-/// own instead of being glued to "smoothing:  40.0 %".
-bool ProgressLineOpen = false;
-
-/// Ends the progress line, if one is open, before a message.
-void EndProgressLine()
-{
-  if (ProgressLineOpen)
-  {
-    std::fprintf(stderr, "\n");
-    ProgressLineOpen = false;
-  }
-}
 
 /// Prints progress on one line of stderr, at most every half second.
 class ProgressPrinter : public vtkCommand
