@@ -35,6 +35,11 @@ if(HCS_SANITIZE)
   add_compile_options(-fsanitize=${HCS_SANITIZE} -fno-sanitize-recover=all
     -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${HCS_SANITIZE})
+  if(HCS_SANITIZE MATCHES "thread")
+    # TSan cannot see the synchronization inside the uninstrumented libtbb.so: the core's
+    # parallel loop runs on std::thread instead (Filters/Core/hcsParallelThreads.h).
+    add_compile_definitions(HCS_PARALLEL_STD_THREADS)
+  endif()
 endif()
 
 # Warnings apply to the project's own code only (targets add this interface library).

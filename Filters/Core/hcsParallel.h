@@ -1,11 +1,15 @@
 // The core's only use of threads: a parallel loop over an index range on a bounded number of
 // threads (oneTBB). Kept behind this header so the algorithms read as plain loops and a build
-// could swap the backend.
+// can swap the backend: ThreadSanitizer builds use std::thread (hcsParallelThreads.h).
 //
 // Why a task arena per run: the caller chooses the thread count (a pvserver rank that shares
 // its node with other ranks wants one or two threads, a workstation all of them), and an arena
 // caps TBB's pool for this run without touching the process-wide default.
 #pragma once
+
+#ifdef HCS_PARALLEL_STD_THREADS
+#include "hcsParallelThreads.h"
+#else
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -67,3 +71,5 @@ private:
 };
 
 } // namespace hcs
+
+#endif // HCS_PARALLEL_STD_THREADS
