@@ -23,6 +23,7 @@ PROXIES = (
     "GmshCADMeshReader",
     "MeshDistortionQuality",
     "CADDegreeElevation",
+    "CheckedVTUReader",
 )
 failures = []
 

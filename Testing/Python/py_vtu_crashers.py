@@ -2,7 +2,10 @@
 vtkXMLUnstructuredGridReader (checked here, each in a child process: a signal, or still running
 after VTK_HANG seconds where a good file takes a fraction of one), and hcsmooth
 refuses each with exit code 1 and the error message of hcsVtuPreCheck, which names the element
-and its line, before VTK's reader sees the file. The CAD file is a valid one: only the mesh is bad."""
+and its line, before VTK's reader sees the file. The CAD file is a valid one: only the mesh is bad.
+The plugin's vtkCheckedXMLUnstructuredGridReader (ParaView's "Checked VTU Reader") refuses each
+too, with the same message, in a process that survives; on a valid file its output is VTK's
+reader's, array for array."""
 import os
 import re
 import resource
@@ -14,6 +17,13 @@ binary = os.path.join(os.environ["HCS_BINARY_DIR"], "bin", "hcsmooth")
 out_dir = os.environ["HCS_TEST_OUTPUT_DIR"]
 crashers = os.path.join(data, "..", "Testing", "Data", "vtu_crashers")
 cad = os.path.join(data, "tiny_box.step")
+READ_CHECKED = ("import sys\n"
+                "from hierarchicalcadsmoother import vtkCheckedXMLUnstructuredGridReader\n"
+                "from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow\n"
+                "window = vtkStringOutputWindow(); vtkOutputWindow.SetInstance(window)\n"
+                "r = vtkCheckedXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1])\n"
+                "ok = r.Update(0, None)\n"
+                "print(('REFUSED ' + window.GetOutput()) if not ok else 'READ', flush=True)\n")
 READ_WITH_VTK = ("import sys\n"
                  "from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader\n"
                  "r = vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.Update()\n")
@@ -49,6 +59,18 @@ for name in files:
         failures += 1
         print("FAILED: %s neither crashes nor hangs VTK's reader (%s): not a regression input"
               % (name, vtk))
+    try:
+        checked = subprocess.run(["/usr/bin/python3", "-c", READ_CHECKED, path],
+                                 capture_output=True, text=True, timeout=120,
+                                 preexec_fn=limit_memory)
+        if checked.returncode != 0 or "REFUSED" not in checked.stdout or \
+                not re.search(r"line [0-9]+", checked.stdout):
+            failures += 1
+            print("FAILED: %s: checked reader exit %d, %r %r" % (
+                name, checked.returncode, checked.stdout[-100:], checked.stderr[-300:]))
+    except subprocess.TimeoutExpired:
+        failures += 1
+        print("FAILED: %s: the checked reader still running after 120 s" % name)
     output = os.path.join(out_dir, "vtu_crasher_out.vtu")
     try:
         result = subprocess.run([binary, path, "--cad", cad, "-o", output], capture_output=True,
@@ -68,6 +90,33 @@ for name in files:
     else:
         print("%-45s VTK alone: %s; hcsmooth: %s" % (name, vtk, errors[0]))
 
+# A valid file: the checked reader gives what VTK's reader gives.
+from hierarchicalcadsmoother import vtkCheckedXMLUnstructuredGridReader
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader
+
+valid = os.path.join(out_dir, "vtu_checked_valid.vtu")
+subprocess.run([binary, os.path.join(data, "tiny_box.msh"), "--cad", cad, "-o", valid,
+                "--max-sweeps", "2"], check=True, capture_output=True)
+grids = []
+for reader in (vtkXMLUnstructuredGridReader(), vtkCheckedXMLUnstructuredGridReader()):
+    reader.SetFileName(valid)
+    reader.Update()
+    grids.append(reader.GetOutput())
+plain, checked = grids
+same = (plain.GetNumberOfCells() == checked.GetNumberOfCells() > 0 and
+        (vtk_to_numpy(plain.GetPoints().GetData()) ==
+         vtk_to_numpy(checked.GetPoints().GetData())).all())
+for attributes in ("GetPointData", "GetCellData"):
+    a, b = getattr(plain, attributes)(), getattr(checked, attributes)()
+    same = same and a.GetNumberOfArrays() == b.GetNumberOfArrays() > 0
+    for k in range(a.GetNumberOfArrays()):
+        x, y = a.GetArray(k), b.GetArray(a.GetArrayName(k))
+        same = same and y is not None and (vtk_to_numpy(x) == vtk_to_numpy(y)).all()
+if not same:
+    failures += 1
+    print("FAILED: the checked reader's output differs from VTK's on a valid file")
+
 if failures:
     sys.exit(1)
-print("vtu regression set: every input refused with a message")
+print("vtu regression set: every input refused with a message (hcsmooth and the checked reader)")
