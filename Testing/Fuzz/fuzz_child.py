@@ -1,8 +1,10 @@
-"""Child process of fuzz_inputs.py: reads a JSON list [[index, path, cad, kind], ...] on stdin
-and runs each input, printing 'START index' before and 'DONE index outcome message' after it.
+"""Child process of fuzz_inputs.py: reads a JSON list [[index, path, cad, kind], ...] from the
+file named by its last argument and runs each input, printing 'START index' before and
+'DONE index outcome message' after it.
 
-  pvpython fuzz_child.py paraview   the plugin's reader (or VTK's .vtu reader) and smoother
-  python3  fuzz_child.py gmsh       gmsh.open alone (libgmsh without the pre-scan)
+  pvpython fuzz_child.py paraview LIST.json   the plugin's readers (Gmsh, checked .vtu) and
+                                              smoother
+  python3  fuzz_child.py gmsh LIST.json       gmsh.open alone (libgmsh without the pre-scan)
 """
 import json
 import os
@@ -24,7 +26,7 @@ def paraview_runner():
             return algorithm
 
         if kind.startswith("vtu"):
-            source = simple.XMLUnstructuredGridReader(FileName=[path])
+            source = simple.CheckedVTUReader(FileName=path)
         else:
             source = simple.GmshCADMeshReader(FileName=path, CADFileName=cad)
         watch(source)
@@ -78,7 +80,8 @@ def gmsh_runner():
 
 
 def main():
-    items = json.loads(sys.stdin.read())
+    with open(sys.argv[2]) as listing:
+        items = json.load(listing)
     run = paraview_runner() if sys.argv[1] == "paraview" else gmsh_runner()
     for index, path, cad, kind in items:
         print("START %d" % index, flush=True)

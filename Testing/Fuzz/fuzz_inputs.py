@@ -3,7 +3,7 @@ every mutant in a child process with a timeout, through one target:
 
   hcsmooth   Applications/hcsmooth, one process per mutant (.msh: --dry-run, which reads and
              validates against the CAD; .vtu: a 3-sweep smoothing to a scratch file)
-  pvpython   ParaView's Python with the plugin: GmshCADMeshReader / XMLUnstructuredGridReader,
+  pvpython   ParaView's Python with the plugin: GmshCADMeshReader / CheckedVTUReader,
              then HierarchicalCADSmoother (many mutants per process, restarted after a crash)
   gmsh       libgmsh alone (gmsh.open from Python): shows what the pre-scan stands between
 
@@ -418,13 +418,15 @@ def run_batch(command, items, timeout, env):
     results = {}
     pending = list(items)
     while pending:
-        listing = json.dumps(pending)
+        # The list goes in a file named on the command line: pvpython replaces sys.stdin by
+        # its own stream capture, which cannot be read.
+        with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as listing:
+            json.dump(pending, listing)
         # stderr to a file: a pipe nobody reads would fill up and stall the child.
         errors = tempfile.TemporaryFile()
-        child = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                 stderr=errors, env=env, preexec_fn=limit_memory)
-        child.stdin.write(listing.encode())
-        child.stdin.close()
+        child = subprocess.Popen(command + [listing.name], stdin=subprocess.DEVNULL,
+                                 stdout=subprocess.PIPE, stderr=errors, env=env,
+                                 preexec_fn=limit_memory)
         current = None
         done_here = []
         deadline = time.time() + timeout
@@ -455,6 +457,7 @@ def run_batch(command, items, timeout, env):
                     done_here.append(current)
                 break
             time.sleep(0.01)
+        os.remove(listing.name)
         errors.seek(0)
         stderr = errors.read()[-20000:].decode("utf-8", "replace")
         errors.close()
