@@ -218,9 +218,27 @@ struct Problem
   std::string Reason;
 };
 
-/// What is wrong with a <DataArray> or <Array> tag.
+/// The 0-terminated strings of an ASCII string array's text (its values are the characters'
+/// codes): VTK 9.2's reader stores each one in the next tuple without checking the count, so a
+/// text with more strings than tuples writes past the array (found by the fuzzer).
+long long AsciiStrings(const std::string& text)
+{
+  long long strings = 0;
+  std::istringstream tokens(text);
+  for (std::string token; tokens >> token;)
+  {
+    strings += token == "0";
+  }
+  return strings;
+}
+
+/// What is wrong with a <DataArray> or <Array> tag. `inPiece`: the array belongs to the data
+/// of a <Piece> (points, cells, point or cell data), where VTK's reader takes any array element
+/// for a vtkDataArray; `text`: the characters up to the next element (an ASCII array's values).
 Problem CheckArray(const std::string& tag,
   const std::string& kind,
+  bool inPiece,
+  const std::string& text,
   double mostValues,
   const AppendedData& data)
 {
@@ -240,13 +258,23 @@ Problem CheckArray(const std::string& tag,
     return { what + " with NumberOfTuples=\"" + tuples + "\"",
       "not a count, or more values than the file can hold" };
   }
-  // A vtkDataArray (<DataArray>) must have a numeric type, a generic array (<Array>, field
-  // data) a numeric type or String.
-  if (NumericTypes().count(type) == 0 && !(kind == "Array" && type == "String"))
+  // A vtkDataArray (<DataArray>, or any array of a piece) must have a numeric type, a generic
+  // array (<Array> of the field data) a numeric type or String.
+  const bool dataArray = kind == "DataArray" || inPiece;
+  if (NumericTypes().count(type) == 0 && !(!dataArray && type == "String"))
   {
     return { what + " of type '" + type + "'",
       kind == "DataArray" ? "a DataArray must have a numeric type"
+      : inPiece           ? "an array of a piece's data must have a numeric type"
                           : "an Array must be numeric or String" };
+  }
+  const double declared = found ? Count(tuples) * width : width;
+  if (type == "String" && Attribute(tag, "format", found) == "ascii" &&
+      static_cast<double>(AsciiStrings(text)) > declared)
+  {
+    return { what + " with " + std::to_string(AsciiStrings(text)) + " strings",
+      "more strings than its NumberOfTuples x NumberOfComponents (" +
+        std::to_string(static_cast<long long>(declared)) + ")" };
   }
   const std::string compression = CheckCompressionHeader(tag, data);
   if (!compression.empty())
@@ -297,14 +325,24 @@ std::string PreCheckVtu(const std::string& path)
   const double values = MostValues(path);
   const AppendedData appended = FindAppendedData(path, header.size(), rootTag);
   const std::regex element("<(DataArray|Array|Piece)\\b[^>]*>");
+  std::size_t pieceEnd = 0; // end of the <Piece> element the search is in, 0 outside
   for (auto it = std::sregex_iterator(header.begin(), header.end(), element);
        it != std::sregex_iterator();
        ++it)
   {
-    const int line = LineOf(header, static_cast<std::size_t>(it->position()));
-    const Problem problem = (*it)[1].str() == "Piece"
-                              ? CheckPiece(it->str(), values)
-                              : CheckArray(it->str(), (*it)[1].str(), values, appended);
+    const auto at = static_cast<std::size_t>(it->position());
+    const int line = LineOf(header, at);
+    if ((*it)[1].str() == "Piece")
+    {
+      pieceEnd = std::min(header.find("</Piece>", at), header.size());
+    }
+    const std::size_t textStart = at + static_cast<std::size_t>(it->length());
+    const std::string text =
+      header.substr(textStart, std::min(header.find('<', textStart), header.size()) - textStart);
+    const Problem problem =
+      (*it)[1].str() == "Piece"
+        ? CheckPiece(it->str(), values)
+        : CheckArray(it->str(), (*it)[1].str(), at < pieceEnd, text, values, appended);
     if (!problem.Subject.empty())
     {
       return "has " + problem.Subject + " (line " + std::to_string(line) + "): " + problem.Reason;
