@@ -3,7 +3,8 @@
 Every node except the CAD-vertex ones moves on its own CAD entity, in parameter space, by up to
 `amplitude` times its local element size h (the mean length of the mesh edges at the node):
   - curve nodes: t += U(-1, 1) * amplitude * h / |C'(t)|, kept in the edge's range (wrapped on a
-    closed circle or ellipse);
+    closed circle or ellipse; clamped 1e-9 of the range inside its ends, so that the 16 digits
+    of the file cannot round it outside);
   - surface nodes: (u, v) moves in a random direction by a random length (uniform in a disk of
     radius amplitude * h in space, mapped by |S_u| and |S_v|), wrapped on periodic directions, and
     halved until gmsh says the point is inside the trimmed face (20 halvings at most, then the node
@@ -28,6 +29,8 @@ import numpy as np
 import hcs_mesh_common as C
 
 PERIODIC_U = ("Cylinder", "Cone", "Sphere", "Torus", "Surface of Revolution")
+# Clamped parameters stay this share of the range inside its ends (see Entity.into_range).
+RANGE_INSET = 1e-9
 
 
 def local_sizes(node_index, count):
@@ -91,7 +94,10 @@ class Entity:
             if self.period[k] > 0:
                 q[k] = self.lo[k] + (q[k] - self.lo[k]) % self.period[k]
             else:
-                q[k] = min(self.hi[k], max(self.lo[k], q[k]))
+                # Strictly inside, by more than the file's 16 digits can round: a node clamped
+                # onto an end (-pi/2) would be written just outside it (-1.570796326794897).
+                inset = RANGE_INSET * (self.hi[k] - self.lo[k])
+                q[k] = min(self.hi[k] - inset, max(self.lo[k] + inset, q[k]))
         return q
 
     def moved(self, rng, amplitude, h):

@@ -129,14 +129,16 @@ std::string CheckTags(const SmoothingMesh& mesh,
 
 // The first curve node whose stored t is outside its (non-periodic) edge range, or surface node
 // whose (u, v) is outside its face's UV box widened by its size: the solvers could not take a
-// single step from there, so the node would stay frozen without a word. An error instead.
+// single step from there, so the node would stay frozen without a word. An error instead. A
+// parameter past an end by round-off only (RangeSlack, as the classification check allows) is
+// in range: the node's trials are kept in the range, so its first step brings it inside.
 std::string CheckParameterRanges(const SmoothingMesh& mesh,
   const GeometryModel& geometry,
   const StageNodes& nodes)
 {
   auto outside = [](const ParameterRange& range, double t, double widen)
   {
-    const double margin = widen * (range.Max - range.Min);
+    const double margin = widen * (range.Max - range.Min) + RangeSlack(range);
     return !std::isfinite(t) ||
            (!range.Periodic && (t < range.Min - margin || t > range.Max + margin));
   };
@@ -156,11 +158,25 @@ std::string CheckParameterRanges(const SmoothingMesh& mesh,
                                           outside(geometry.SurfaceVRange(tag), q[1], 1.0);
       if (bad)
       {
+        // All the digits: a parameter just past an end must not print as the end itself.
+        const ParameterRange u =
+          dimension == 1 ? geometry.CurveRange(tag) : geometry.SurfaceURange(tag);
         std::ostringstream message;
+        message.precision(17);
         message << (dimension == 1 ? "curve" : "surface") << " node " << n << " has parameters ("
-                << q[0] << (dimension == 1 ? "" : ", " + std::to_string(q[1]))
-                << ") outside the range of its CAD entity " << tag
-                << " (recompute them by projection: ReprojectInvalidParameters / --reproject)";
+                << q[0];
+        if (dimension == 2)
+        {
+          message << ", " << q[1];
+        }
+        message << ") outside the range of its CAD entity " << tag << " ([" << u.Min << ", "
+                << u.Max << "]";
+        if (dimension == 2)
+        {
+          const ParameterRange v = geometry.SurfaceVRange(tag);
+          message << " x [" << v.Min << ", " << v.Max << "]";
+        }
+        message << ") (recompute them by projection: ReprojectInvalidParameters / --reproject)";
         return message.str();
       }
     }

@@ -34,14 +34,6 @@ double Distance(const double a[3], const double b[3])
   return std::sqrt(dx * dx + dy * dy + dz * dz);
 }
 
-// Slack on parameter ranges: gmsh and OCCT store end parameters with round-off, and a node on
-// the very end of an edge must not be rejected for 1e-15 of overshoot. Relative to the range
-// width, and at least an absolute parametric confusion.
-double RangeSlack(const ParameterRange& r)
-{
-  return std::max(1e-9, 1e-7 * std::abs(r.Max - r.Min));
-}
-
 class Collector
 {
 public:
@@ -169,6 +161,11 @@ bool ProjectOnUntrimmedSurface(const GeometryModel& model,
   double r[3];
   distance = std::sqrt(2.0 * residual(u, v, r));
   return converged && std::isfinite(distance);
+}
+
+double RangeSlack(const ParameterRange& r)
+{
+  return std::max(1e-9, 1e-7 * std::abs(r.Max - r.Min));
 }
 
 double WrapParameter(const ParameterRange& range, double t)

@@ -97,6 +97,12 @@ bool ProjectOnUntrimmedSurface(const GeometryModel& model,
 /// Maps t into [range.Min, range.Max] for a periodic range (unchanged otherwise).
 double WrapParameter(const ParameterRange& range, double t);
 
+/// How far outside its range a stored parameter may be and still count as in it: files store end
+/// parameters with round-off (a node at -pi/2 written with 16 digits is 2e-16 below an edge
+/// starting at -pi/2), and such a node must not be refused. 1e-7 of the range width, at least
+/// 1e-9 (an absolute parametric confusion). Used by the classification check and the smoother.
+double RangeSlack(const ParameterRange& r);
+
 /// True when t lies in the range widened by `slack` (after wrapping when periodic).
 bool ParameterInRange(const ParameterRange& range, double t, double slack);
 

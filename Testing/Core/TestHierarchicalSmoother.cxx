@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <sstream>
 
 namespace
 {
@@ -442,6 +443,30 @@ TEST(HierarchicalSmoother, InvalidInputsAreReportedWithoutTouchingTheMesh)
     << result.Message;
   EXPECT_TRUE(result.History.empty());
   EXPECT_EQ(mesh.Points, outOfRange.Points);
+  // The message gives every digit and the range: a parameter just past an end must not print as
+  // the end itself.
+  const int curveTag = mesh.NodeTag[static_cast<std::size_t>(curveNode)];
+  const hcs::ParameterRange edge = model.CurveRange(curveTag);
+  mesh = input;
+  mesh.NodeParameters[2 * static_cast<std::size_t>(curveNode)] =
+    edge.Min - 1e-5 * (edge.Max - edge.Min);
+  result = hcs::HierarchicalSmoother(&model, hcs::SmootherOptions{}).Run(mesh);
+  std::ostringstream range;
+  range.precision(17);
+  range << "[" << edge.Min << ", " << edge.Max << "]";
+  EXPECT_NE(result.Message.find(range.str()), std::string::npos) << result.Message;
+  // Past an end by round-off only (a file written with 16 digits): in range, the node smooths.
+  for (const double end : { edge.Min, edge.Max })
+  {
+    mesh = input;
+    const double t = end == edge.Min ? std::nextafter(std::nextafter(end, -1e300), -1e300)
+                                     : std::nextafter(std::nextafter(end, 1e300), 1e300);
+    mesh.NodeParameters[2 * static_cast<std::size_t>(curveNode)] = t;
+    model.CurveD2(curveTag, t, mesh.Points.data() + 3 * curveNode, nullptr, nullptr);
+    result = hcs::HierarchicalSmoother(&model, hcs::SmootherOptions{}).Run(mesh);
+    EXPECT_EQ(result.Message.find("outside the range"), std::string::npos) << result.Message;
+    EXPECT_FALSE(result.History.empty());
+  }
   // Broken connectivity.
   mesh = input;
   mesh.CellConnectivity[5] = 1000;
