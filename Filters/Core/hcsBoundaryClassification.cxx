@@ -1,5 +1,7 @@
 #include "hcsBoundaryClassification.h"
 
+#include "hcsLagrangeTopology.h"
+
 #include <algorithm>
 #include <array>
 #include <sstream>
@@ -48,12 +50,53 @@ std::vector<LocalFace> LocalFaces(ElementType type)
   return {};
 }
 
-// A face by its sorted global nodes (-1 first for fewer than four) and the cell it came from.
+// A face by its sorted global corner nodes (-1 first for fewer than four), the cell it came
+// from and its index in LocalFaces of that cell's type.
 struct FaceKey
 {
   std::array<long long, 4> Nodes;
   long long Cell;
+  int Local;
 };
+
+// The nodes of a Lagrange cell of order > 1 that lie on one of its linear faces (or edges, for
+// a 2D cell) besides the corners: its edge and face nodes there. A node lies on the face when
+// every linear vertex it depends on (a nonzero weight of its host) is a corner of the face.
+std::vector<long long> HighOrderFaceNodes(const SmoothingMesh& mesh,
+  long long cell,
+  const LocalFace& face)
+{
+  const auto c = static_cast<std::size_t>(cell);
+  const ElementType type = mesh.CellTypes[c];
+  const long long count = mesh.CellOffsets[c + 1] - mesh.CellOffsets[c];
+  const int order = CellOrder(type, count);
+  std::vector<long long> nodes;
+  if (order <= 1)
+  {
+    return nodes;
+  }
+  const LagrangeTopology& shape = LagrangeTopology::Get(type, order);
+  const long long* cellNodes = mesh.CellConnectivity.data() + mesh.CellOffsets[c];
+  for (int k = 0; k < shape.NumberOfNodes(); ++k)
+  {
+    const LagrangeNodeHost& host = shape.Host(k);
+    if (host.Dimension == 0)
+    {
+      continue; // a corner: already one of the face's nodes
+    }
+    bool onFace = true;
+    for (int v = 0; v < 8 && onFace; ++v)
+    {
+      onFace = host.Weights[static_cast<std::size_t>(v)] == 0 ||
+               std::find(face.begin(), face.end(), v) != face.end();
+    }
+    if (onFace)
+    {
+      nodes.push_back(cellNodes[k]);
+    }
+  }
+  return nodes;
+}
 
 } // namespace
 
@@ -64,13 +107,14 @@ std::string CheckBoundaryClassification(const SmoothingMesh& mesh, const MeshPie
   {
     const long long* nodes =
       mesh.CellConnectivity.data() + mesh.CellOffsets[static_cast<std::size_t>(c)];
-    for (const LocalFace& local : LocalFaces(mesh.CellTypes[static_cast<std::size_t>(c)]))
+    const std::vector<LocalFace> local = LocalFaces(mesh.CellTypes[static_cast<std::size_t>(c)]);
+    for (int f = 0; f < static_cast<int>(local.size()); ++f)
     {
-      FaceKey key{ { -1, -1, -1, -1 }, c };
+      FaceKey key{ { -1, -1, -1, -1 }, c, f };
       for (int k = 0; k < 4; ++k)
       {
-        key.Nodes[static_cast<std::size_t>(k)] =
-          local[static_cast<std::size_t>(k)] < 0 ? -1 : nodes[local[static_cast<std::size_t>(k)]];
+        const int corner = local[static_cast<std::size_t>(f)][static_cast<std::size_t>(k)];
+        key.Nodes[static_cast<std::size_t>(k)] = corner < 0 ? -1 : nodes[corner];
       }
       std::sort(key.Nodes.begin(), key.Nodes.end());
       faces.push_back(key);
@@ -92,7 +136,13 @@ std::string CheckBoundaryClassification(const SmoothingMesh& mesh, const MeshPie
     }
     if (next - f == 1) // a face of one cell: on the boundary of the mesh
     {
-      for (long long node : faces[f].Nodes)
+      // Its corners, and the edge and face nodes of a Lagrange cell on it.
+      std::vector<long long> onFace(faces[f].Nodes.begin(), faces[f].Nodes.end());
+      const ElementType type = mesh.CellTypes[static_cast<std::size_t>(faces[f].Cell)];
+      const std::vector<long long> more = HighOrderFaceNodes(
+        mesh, faces[f].Cell, LocalFaces(type)[static_cast<std::size_t>(faces[f].Local)]);
+      onFace.insert(onFace.end(), more.begin(), more.end());
+      for (long long node : onFace)
       {
         const auto n = static_cast<std::size_t>(node);
         if (node < 0 || reported[n] != 0 || mesh.IsFrozen(node) ||

@@ -2,8 +2,10 @@
 // run (hcsBoundaryClassification.h), for volume meshes (boundary faces) and planar meshes
 // (boundary edges); frozen nodes are exempt; correctly classified meshes pass.
 #include "TestHierarchicalSmootherGeometry.h"
+#include "hcsHighOrderTestModels.h"
 
 #include "hcsBoundaryClassification.h"
+#include "hcsDegreeElevation.h"
 #include "hcsHierarchicalSmoother.h"
 
 #include <gtest/gtest.h>
@@ -72,6 +74,40 @@ TEST(BoundaryClassification, CurveAndVertexNodesMarkedInteriorAreCounted)
     message.find("node " + std::to_string(std::min(curve, vertex)) + " "), std::string::npos)
     << message;
   EXPECT_NE(message.find("(2 such nodes)"), std::string::npos) << message;
+}
+
+// Lagrange cells: the edge and face nodes of a boundary face are on the boundary too (the
+// faces are found by their corners, which alone would miss them).
+TEST(BoundaryClassification, LagrangeEdgeAndFaceNodesMarkedInteriorAreNamed)
+{
+  const hcs_test::AnalyticModel model = hcs_highorder_test::CubeModel();
+  for (bool tetrahedra : { false, true })
+  {
+    for (int order : { 2, 3 })
+    {
+      SCOPED_TRACE(
+        std::string(tetrahedra ? "tetrahedra" : "hexahedra") + " order " + std::to_string(order));
+      const hcs::SmoothingMesh linear = hcs_test::MakeCubeMesh(3, tetrahedra);
+      hcs::DegreeElevationOptions options;
+      options.Order = order;
+      const hcs::DegreeElevationResult elevated = hcs::ElevateDegree(linear, model, options);
+      ASSERT_TRUE(elevated.Message.empty()) << elevated.Message;
+      EXPECT_EQ(hcs::CheckBoundaryClassification(elevated.Mesh), "");
+      // A new node (not a corner) on a CAD curve and one on a CAD surface, each alone.
+      for (int dimension : { 1, 2 })
+      {
+        hcs::SmoothingMesh mesh = elevated.Mesh;
+        const long long node = NodeOfDimension(mesh, dimension, linear.NumberOfNodes());
+        ASSERT_GE(node, 0);
+        mesh.NodeDimension[static_cast<std::size_t>(node)] = 3;
+        const std::string message = hcs::CheckBoundaryClassification(mesh);
+        EXPECT_NE(message.find("node " + std::to_string(node) + " is classified as interior"),
+          std::string::npos)
+          << message;
+        EXPECT_NE(message.find("(1 such node)"), std::string::npos) << message;
+      }
+    }
+  }
 }
 
 TEST(BoundaryClassification, PlanarMeshBoundaryNodeMarkedInteriorIsNamed)
