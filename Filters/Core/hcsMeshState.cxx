@@ -60,8 +60,13 @@ void EvaluateBlock(const SmoothingTopology& topology,
       continue; // its owner counts it
     }
     ++p.Cells;
+    // A cell not proved valid is folded somewhere (or undecided): its determinant's minimum
+    // over the cell is <= 0 even when every sample of the rule is positive (a fold between the
+    // samples). Counted at most 0, so that such a cell keeps the automatic delta of a tangled
+    // mesh (theory-smoother.md section 4) and its barrier finite.
+    const double relative = quality.MinimumDeterminant / reference;
     p.MinimumRelativeDeterminant =
-      std::min(p.MinimumRelativeDeterminant, quality.MinimumDeterminant / reference);
+      std::min(p.MinimumRelativeDeterminant, quality.Inverted ? std::min(relative, 0.0) : relative);
     p.MinimumDeterminant = std::min(p.MinimumDeterminant, quality.MinimumDeterminant);
     p.MinimumQuality = std::min(p.MinimumQuality, quality.Quality);
     p.SumQuality.Add(quality.Quality);

@@ -18,8 +18,8 @@ struct MeshState
 {
   double Objective = 0.0;          ///< sum of the element objectives (with the objective's deltas)
   double MinimumDeterminant = 0.0; ///< smallest ElementMinimumDeterminant
-  /// Smallest ElementMinimumDeterminant / SmoothingTopology::CellReferenceMeasure: the
-  /// scale-free "how tangled".
+  /// Smallest ElementMinimumDeterminant / SmoothingTopology::CellReferenceMeasure, a cell not
+  /// proved valid counting at most 0: the scale-free "how tangled".
   double MinimumRelativeDeterminant = 0.0;
   double ReferenceDeterminant = 1.0; ///< mean |ElementMeasure| of the cells (1 if not positive)
   double MinimumQuality = 0.0;       ///< cells not proved valid count as quality 0

@@ -4,8 +4,10 @@
 // and the element objective's derivatives with these rules against finite differences.
 #include "hcsCertificateRule.h"
 #include "hcsDistortion.h"
+#include "hcsHierarchicalSmoother.h"
 #include "hcsJacobianValidity.h"
 #include "hcsReferenceElement.h"
+#include "hcsRegularization.h"
 
 #include <gtest/gtest.h>
 
@@ -266,6 +268,36 @@ TEST(CertificateRule, ObjectiveDerivativesMatchFiniteDifferences)
   W[0] += 0.1;
   W[10] -= 0.07;
   ExpectDerivativesMatchFiniteDifferences(wedge, W, 1e-3);
+}
+
+// A cell folded between the samples of its rule is tangled: the automatic delta is that of a
+// tangled mesh (at least Escobar's epsilon), not the 1e-9 of a valid one, whose barrier the fold
+// could not cross. A mesh of the one blind cell (every node a CAD vertex), sweep 0 only: the
+// history's Delta is the relative delta the first sweep would use.
+TEST(CertificateRule, FoldBetweenTheSamplesKeepsTheDeltaOfATangledMesh)
+{
+  const std::vector<double> X = BlindFoldedHexahedron();
+  ASSERT_EQ(X.size(), 24u) << "no blind folded hexahedron found";
+  SmoothingMesh mesh;
+  mesh.Dimension = 3;
+  mesh.Points = X;
+  for (long long n = 0; n < 8; ++n)
+  {
+    mesh.NodeDimension.push_back(0);
+    mesh.NodeTag.push_back(static_cast<int>(n) + 1);
+    mesh.NodeParameters.insert(mesh.NodeParameters.end(), { 0.0, 0.0 });
+    mesh.CellConnectivity.push_back(n);
+  }
+  mesh.CellOffsets = { 0, 8 };
+  mesh.CellTypes = { ElementType::Hexahedron };
+  SmootherOptions options;
+  options.MaximumSweeps = 0;
+  const SmootherResult result = HierarchicalSmoother(nullptr, options).Run(mesh);
+  ASSERT_TRUE(result.Message.find("inverted") != std::string::npos || result.Message.empty())
+    << result.Message;
+  ASSERT_EQ(result.History.size(), 1u);
+  EXPECT_EQ(result.History[0].InvertedCount, 1);
+  EXPECT_GE(result.History[0].Delta, AutomaticDeltaOptions().Epsilon);
 }
 
 } // namespace
