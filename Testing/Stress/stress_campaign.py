@@ -3,6 +3,7 @@ with the results table of Documentation/stress-campaign.md. A benchmark, not a t
 writes a report, and its exit status says only whether it ran.
 
   Scripts/stress_campaign [--quick] [--jobs N] [--work DIR] [--resume] [--hcsmooth PATH]
+                         [--only BASE|FAMILY ...] [--amplitudes A ...] [--report-only]
 
 Cases: every base mesh (the small meshes of Data/, the families of
 Data/Scripts/make_stress_meshes.py, among them the lofted block of issue 8) smoothed as it is,
@@ -87,16 +88,21 @@ def generate_families(work):
     return bases
 
 
-def case_list(work, quick):
+def case_list(work, quick, only=None, amplitudes=None):
     bases = [(n, f, os.path.join(DATA, c), os.path.join(DATA, m), s)
              for n, f, c, m, s in DATA_BASES if not (quick and n in FULL_ONLY)]
     bases += generate_families(work)
+    if only:
+        unknown = set(only) - {b[0] for b in bases} - {b[1] for b in bases}
+        if unknown:
+            sys.exit("unknown base or family: %s" % ", ".join(sorted(unknown)))
+        bases = [b for b in bases if b[0] in only or b[1] in only]
     # The slow cases last (the gear's 16k hexes, the order-4 meshes): a run cut short still
     # covers every family.
     bases.sort(key=lambda b: b[0] in SLOW_BASES)
     if quick:
         bases = [b for b in bases if b[0] in QUICK_BASES]
-    amplitudes = QUICK_AMPLITUDES if quick else AMPLITUDES
+    amplitudes = amplitudes or (QUICK_AMPLITUDES if quick else AMPLITUDES)
     cases, randomize = [], []
     for name, family, cad, msh, seeds in bases:
         cases.append({"id": name + "/input", "base": name, "family": family, "cad": cad,
@@ -105,7 +111,8 @@ def case_list(work, quick):
             continue
         n = QUICK_SEEDS if quick else seeds
         # The gear (16k hexes) gets one seed at the extreme and middle amplitudes only.
-        amps = [0.5, 1.2, 2.0] if name == "gear_half" else amplitudes
+        amps = [a for a in ([0.5, 1.2, 2.0] if name == "gear_half" else amplitudes)
+                if a in amplitudes]
         folder = os.path.join(work, "cases", name)
         pattern = os.path.join(folder, "s{seed}_a{amplitude}.msh")
         variants = []
@@ -393,8 +400,8 @@ def failures(results, limit=60):
 def report(results, args, commit, elapsed):
     return "\n".join([
         "# Stress campaign report", "",
-        "Commit `%s`, %s, %d jobs, %.0f s wall. Command: `Scripts/stress_campaign%s`." % (
-            commit, time.strftime("%Y-%m-%d"), args.jobs, elapsed, " --quick" if args.quick else ""),
+        "Commit `%s`, %s, %d jobs, %.0f s wall. Command: `stress_campaign.py %s`." % (
+            commit, time.strftime("%Y-%m-%d"), args.jobs, elapsed, " ".join(sys.argv[1:])),
         "", summary(results), "", "## Randomized tangles per family and amplitude", "",
         family_table(results), "", "## Unrandomized inputs", "", input_table(results), "",
         "## Cases that miss a target", "", failures(results), ""])
@@ -404,6 +411,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="a subset: 2 seeds, 3 amplitudes")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--only", nargs="+", metavar="NAME",
+                    help="only these bases or families (e.g. toy_block loft); the report covers "
+                    "only them")
+    ap.add_argument("--amplitudes", type=float, nargs="+", help="only these amplitudes")
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "stress"))
     ap.add_argument("--hcsmooth", default=os.path.join(ROOT, "build", "bin", "hcsmooth"))
     ap.add_argument("--resume", action="store_true", help="keep the results already in the work "
@@ -414,7 +425,7 @@ def main():
     args = ap.parse_args()
     started = time.time()
     os.makedirs(args.work, exist_ok=True)
-    cases, tasks = case_list(args.work, args.quick)
+    cases, tasks = case_list(args.work, args.quick, args.only, args.amplitudes)
     log("%d cases (%d randomized)" % (len(cases), sum(1 for c in cases if c["amplitude"] > 0)))
     if not args.report_only:
         randomize_all(args.jobs, tasks)
