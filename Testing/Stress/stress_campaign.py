@@ -151,7 +151,9 @@ def randomize_all(jobs, tasks):
         cad, msh, folder, pattern, seeds, amps = task
         os.makedirs(folder, exist_ok=True)
         wanted = [pattern.format(seed=s, amplitude=a) for s in seeds for a in amps]
-        if all(os.path.exists(w) and os.path.getmtime(w) >= os.path.getmtime(msh) for w in wanted):
+        # Regenerated when the mesh or the randomizer is newer than a copy.
+        newest = max(os.path.getmtime(msh), os.path.getmtime(os.path.join(SCRIPTS, "hcs_randomize.py")))
+        if all(os.path.exists(w) and os.path.getmtime(w) >= newest for w in wanted):
             return None
         r = run([PYTHON, os.path.join(SCRIPTS, "hcs_randomize.py"), cad, msh, "--seeds"] +
                 [str(s) for s in seeds] + ["--amplitudes"] + [str(a) for a in amps] +
