@@ -38,7 +38,8 @@ public:
   virtual int Piece() const = 0;
   virtual int NumberOfPieces() const = 0;
   /// Sends send[k] to piece neighbours[k] and receives receive[k] from it. receive[k] is sized
-  /// by the caller to exactly what that neighbour sends; a neighbour lists this piece too.
+  /// by the caller to at least what that neighbour sends (room for its longest message: the
+  /// message itself says how long it is); a neighbour lists this piece too.
   virtual void Exchange(const std::vector<int>& neighbours,
     const std::vector<std::vector<double>>& send,
     std::vector<std::vector<double>>& receive) = 0;

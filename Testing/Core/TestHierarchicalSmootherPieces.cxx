@@ -127,7 +127,7 @@ void ExpectPiecesMatchSerial(const hcs::GeometryModel& model,
   int mismatches = 0;
   const std::vector<hcs::SmootherResult> results =
     hcs_test::RunPieces(&model, options, pieces, mismatches);
-  EXPECT_EQ(mismatches, 0) << "a receiver expected another message size";
+  EXPECT_EQ(mismatches, 0) << "a message longer than its receiver planned";
   for (const hcs::SmootherResult& result : results)
   {
     ExpectSerialHistory(serialResult, result);

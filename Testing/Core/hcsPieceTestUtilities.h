@@ -95,8 +95,8 @@ public:
     for (std::size_t k = 0; k < neighbours.size(); ++k)
     {
       const std::vector<double>& mail = Shared_.Mail[Box(neighbours[k], Piece_)];
-      // The receiver must know the message size: a mismatch is a planning error.
-      if (mail.size() != receive[k].size())
+      // The receiver must have room for the message: a longer one is a planning error.
+      if (mail.size() > receive[k].size())
       {
         Mismatches++;
       }
