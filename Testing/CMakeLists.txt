@@ -115,7 +115,8 @@ foreach(script IN LISTS py_tests)
 endforeach()
 
 # Python/mpi_*.py: pvbatch --symmetric under MPI (OpenMPI; root allowed for CI boxes, more ranks
-# than cores allowed). A script's first line "# ranks: 1 2 3 4" lists the process counts it runs
+# than cores allowed, no binding: OpenMPI binds each of 2 ranks to one core, and TBB inside a rank
+# bound to one core runs NumberOfThreads = 2 on one thread, so threads in ranks went untested). A script's first line "# ranks: 1 2 3 4" lists the process counts it runs
 # with (one test Python.<name>.np<N> each; default 2). mpi_serial_reference.py (python3, no MPI)
 # writes the serial results the others compare with: a fixture they require.
 find_program(HCS_PVBATCH pvbatch HINTS ${ParaView_PREFIX_PATH}/bin)
@@ -137,7 +138,7 @@ if(HCS_PVBATCH AND MPIEXEC_EXECUTABLE)
     endif()
     foreach(ranks IN LISTS rank_counts)
       add_test(NAME Python.${name}.np${ranks} COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root
-        --oversubscribe -np ${ranks} ${HCS_PVBATCH} --symmetric --force-offscreen-rendering
+        --oversubscribe --bind-to none -np ${ranks} ${HCS_PVBATCH} --symmetric --force-offscreen-rendering
         "${script}")
       set_tests_properties(Python.${name}.np${ranks} PROPERTIES
         ENVIRONMENT "${hcs_py_env};PYTHONPATH=${hcs_pythonpath}"

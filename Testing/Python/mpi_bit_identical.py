@@ -7,7 +7,9 @@ The serial reference is hcsmooth's (mpi_serial_reference.py). The partitions: th
 pieces, ParaView's Redistribute DataSet of them, and a .pvtu of 3 pieces (on 4 ranks one rank
 gets none). Each rank count runs its own mix of the gear (hexahedra, 85 % inverted) and the
 propeller (tetrahedra, a B-spline blade), to convergence or for a few sweeps, with 1 or 2 threads
-per rank; 2D planar quads (Fig. 1) on 1 and 2 ranks."""
+per rank; 2D planar quads (Fig. 1) on 1 and 2 ranks. A run with 2 threads per rank fails when a
+rank may use fewer cores than that (a rank bound to one core, as OpenMPI binds 2 ranks unless
+told --bind-to none, would run its TBB arena on one thread and test nothing of the threads)."""
 import os
 import sys
 
@@ -71,7 +73,8 @@ def smooth(case, partition, threads, proxies):
         cells=np.array(out.GetNumberOfCells()),
         rows=np.array(history.GetNumberOfRows()),
         sweeps=np.array(out.GetFieldData().GetArray("SmootherSweeps").GetValue(0)),
-        statistics=vtk_to_numpy(statistics) if statistics else np.zeros((1, 7)))
+        statistics=vtk_to_numpy(statistics) if statistics else np.zeros((1, 7)),
+        cores=np.array(len(os.sched_getaffinity(0))))
 
 
 def read_reference(case):
@@ -87,10 +90,14 @@ def read_reference(case):
         statistics=vtk_to_numpy(grid.GetFieldData().GetArray("AllCellsQualityStatistics")))
 
 
-def compare(name, case, partition, parts):
+def compare(name, case, partition, threads, parts):
     """Rank 0: every rank's points against the serial run."""
     ref = read_reference(case)
     problems = []
+    for r, part in enumerate(parts):
+        if int(part["cores"]) < threads:
+            problems.append("rank %d may run on %d core(s) only: its %d threads would be one"
+                            % (r, int(part["cores"]), threads))
     differing = 0
     covered = np.zeros(len(ref["xyz"]), dtype=bool)
     for r, part in enumerate(parts):
@@ -134,7 +141,7 @@ for case, partition, threads in RUNS[ranks]:
     if rank == 0:
         parts = [dict(np.load(os.path.join(out_dir, "%s_%s_rank%d.npz" % (case, partition, r))))
                  for r in range(ranks)]
-        failures += compare(name, case, partition, parts)
+        failures += compare(name, case, partition, threads, parts)
     controller.Barrier()
     for proxy in reversed(proxies):
         simple.Delete(proxy)
