@@ -1,16 +1,20 @@
 """The figures of Scripts/benchmark_ranks (run with /usr/bin/python3; the wrapper builds first).
 
 Ranks next to threads on the ~1M-tet propeller (issue 13): hcsmooth with 1 and 2 threads, and
-the smoother in ParaView's MPI engine (mpiexec pvbatch --symmetric) on 1 rank (the .vtu) and on
-2 ranks (a .pvtu of the reader's two pieces, so that each rank reads only its own), one thread
-per rank. For each run: wall time of the smoothing request, sweeps, seconds per sweep, peak
-memory per process (ru_maxrss), and for the ranks the exchange seconds per sweep (the largest
-over the ranks), the doubles exchanged per sweep and the colours of a sweep; then speed-ups,
-the memory ratio, a bit-identity check of the 2-rank points against hcsmooth's, and the scaling
-model of Documentation/distributed.md evaluated on the measured figures up to 64 ranks.
-A benchmark: it prints, it never fails on a number.
+the smoother in ParaView's MPI engine (mpiexec pvbatch --symmetric) on 1 rank and on 2 ranks,
+each reading a .pvtu of the reader's pieces (1 piece, 2 pieces: each rank reads only its own,
+and both read the same arrays), one thread per rank (mpiexec --bind-to none: the ranks float
+over the cores as hcsmooth's threads do). For each run: wall time of the smoothing request, the
+smoother's set-up (history row 0: checks, renumbering, colouring, first evaluation), sweeps,
+seconds per sweep after the set-up, peak memory per process (ru_maxrss), and for the ranks the
+exchange seconds per sweep (the largest over the ranks), the doubles exchanged per sweep and the
+colours of a sweep; then speed-ups and the memory ratio within each repeat (the machine is
+shared: compare ratios of one repeat, the load average is printed before every run), a
+bit-identity check of the 2-rank points against hcsmooth's, and the scaling model of
+Documentation/distributed.md evaluated on the measured figures up to 64 ranks. A benchmark: it
+prints, it never fails on a number.
 
-    Scripts/benchmark_ranks [--max-sweeps N] [--keep DIR]
+    Scripts/benchmark_ranks [--max-sweeps N] [--repeats N] [--keep DIR]
 """
 import argparse
 import csv
@@ -31,7 +35,8 @@ import benchmark  # noqa: E402  (Scripts/benchmark.py: the 1M mesh generation)
 GENERATED = os.path.join(ROOT, "Data", "generated")
 VTU = os.path.join(GENERATED, "propeller_1M.vtu")
 MSH = os.path.join(GENERATED, "propeller_1M.msh")
-PVTU = os.path.join(GENERATED, "propeller_1M_2pieces.pvtu")
+PVTU = {1: os.path.join(GENERATED, "propeller_1M_1piece.pvtu"),
+        2: os.path.join(GENERATED, "propeller_1M_2pieces.pvtu")}
 CAD = os.path.join(ROOT, "Data", "propeller.step")
 HCSMOOTH = os.path.join(ROOT, "build", "bin", "hcsmooth")
 PLUGIN = os.path.join(ROOT, "build", "lib", "paraview-plugins", "HierarchicalCADSmoother",
@@ -41,17 +46,24 @@ RANK_SCRIPT = os.path.join(ROOT, "Scripts", "benchmark_ranks_pvbatch.py")
 
 
 def ensure_pieces():
-    """The .pvtu of the reader's 2 pieces (GlobalPointIds = the serial point numbers)."""
-    if os.path.exists(PVTU):
-        return
-    code = ("from hierarchicalcadsmoother import vtkGmshCADMeshReader\n"
-            "from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridWriter\n"
-            "r = vtkGmshCADMeshReader(); r.SetFileName(%r)\n"
-            "w = vtkXMLPUnstructuredGridWriter(); w.SetInputConnection(r.GetOutputPort())\n"
-            "w.SetFileName(%r); w.SetNumberOfPieces(2); w.SetStartPiece(0); w.SetEndPiece(1)\n"
-            "raise SystemExit(0 if w.Write() == 1 else 1)\n" % (MSH, PVTU))
-    env = dict(os.environ, PYTHONPATH=PYTHONPATH)
-    subprocess.run(["/usr/bin/python3", "-c", code], check=True, env=env)
+    """.pvtu files of the reader's pieces, 1 and 2 (GlobalPointIds = the serial point numbers on
+    the 2 pieces): both rank counts read the same arrays, written the same way."""
+    for ranks, path in PVTU.items():
+        if os.path.exists(path):
+            continue
+        code = ("from hierarchicalcadsmoother import vtkGmshCADMeshReader\n"
+                "from vtkmodules.vtkIOParallelXML import vtkXMLPUnstructuredGridWriter\n"
+                "r = vtkGmshCADMeshReader(); r.SetFileName(%r)\n"
+                "w = vtkXMLPUnstructuredGridWriter(); w.SetInputConnection(r.GetOutputPort())\n"
+                "w.SetFileName(%r); w.SetNumberOfPieces(%d); w.SetStartPiece(0)\n"
+                "w.SetEndPiece(%d)\n"
+                "raise SystemExit(0 if w.Write() == 1 else 1)\n" % (MSH, path, ranks, ranks - 1))
+        env = dict(os.environ, PYTHONPATH=PYTHONPATH)
+        subprocess.run(["/usr/bin/python3", "-c", code], check=True, env=env)
+
+
+def load():
+    return "load %.2f %.2f %.2f" % os.getloadavg()
 
 
 def hcsmooth(threads, sweeps, out_dir):
@@ -60,31 +72,42 @@ def hcsmooth(threads, sweeps, out_dir):
     command = [HCSMOOTH, VTU, "--cad", CAD, "-o", out, "--history", history, "--threads",
                str(threads), "--max-sweeps", str(sweeps), "-q"]
     wall, peak, _ = benchmark.run(command)
+    cpu = benchmark.LAST_CPU
     rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(history))]
     return {"name": "hcsmooth, %d thread%s" % (threads, "s" if threads > 1 else ""),
             "processes": 1, "wall": wall, "smoothing": rows[-1]["Seconds"],
+            "setup": rows[0]["Seconds"], "cpu": [cpu],
             "sweeps": len(rows) - 1, "peak": [peak], "history": rows, "output": out}
 
 
 def pvbatch(ranks, sweeps, out_dir):
     tag = os.path.join(out_dir, "ranks%d" % ranks)
     env = dict(os.environ, HCS_PLUGIN=PLUGIN, HCS_BENCH_OUT=tag, HCS_BENCH_CAD=CAD,
-               HCS_BENCH_INPUT=VTU if ranks == 1 else PVTU, HCS_BENCH_SWEEPS=str(sweeps))
+               HCS_BENCH_INPUT=PVTU[ranks], HCS_BENCH_SWEEPS=str(sweeps))
     # pvpython's MPI singleton variables would make mpiexec's ranks think they are alone.
     for key in [k for k in env if k.startswith(("OMPI_", "PMIX_"))]:
         del env[key]
-    command = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks),
+    # A rank waiting for its neighbour yields the core (OpenMPI does so by itself only when it
+    # knows the cores are oversubscribed; on a shared machine they are, without its knowing).
+    command = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none",
+               "--mca", "mpi_yield_when_idle", "1", "-np", str(ranks),
                "pvbatch", "--symmetric", "--force-offscreen-rendering", RANK_SCRIPT]
     subprocess.run(command, check=True, env=env, stdout=subprocess.DEVNULL)
     per_rank = [json.load(open("%s-rank%d.json" % (tag, r))) for r in range(ranks)]
     rows = per_rank[0]["history"]
     return {"name": "pvbatch, %d rank%s" % (ranks, "s" if ranks > 1 else ""),
             "processes": ranks, "wall": max(r["request_seconds"] for r in per_rank),
-            "smoothing": rows[-1]["Seconds"], "sweeps": len(rows) - 1,
-            "peak": [r["peak_mib"] for r in per_rank],
+            "smoothing": rows[-1]["Seconds"], "setup": rows[0]["Seconds"],
+            "sweeps": len(rows) - 1, "peak": [r["peak_mib"] for r in per_rank],
             "baseline": [r["baseline_mib"] for r in per_rank],
+            "cpu": [r["cpu_seconds"] for r in per_rank],
             "history": rows, "colours": per_rank[0]["colours"], "per_rank": per_rank,
             "points": tag}
+
+
+def sweep_seconds(run):
+    """Seconds per sweep after the set-up."""
+    return (run["smoothing"] - run["setup"]) / max(run["sweeps"], 1)
 
 
 def per_sweep(run, key):
@@ -110,83 +133,133 @@ def identical_to(serial_vtu, distributed):
 def print_ranks(run):
     for r in run["per_rank"]:
         print("  rank %d: %d points (vertex/curve/surface/interior %s), %d cells, %.1f CPU s, "
-              "peak %.0f MiB (%.0f MiB before reading)" % (
+              "peak %.0f MiB (%.0f MiB before reading, %.0f after)" % (
                   r["rank"], r["points"], "/".join(str(n) for n in r["nodes_by_dimension"]),
-                  r["cells"], r["cpu_seconds"], r["peak_mib"], r["baseline_mib"]))
+                  r["cells"], r["cpu_seconds"], r["peak_mib"], r["baseline_mib"],
+                  r["read_mib"]))
 
 
 def print_runs(runs):
-    print("\n%-22s %9s %9s %7s %9s %12s %12s %12s" % (
-        "run", "request s", "smooth s", "sweeps", "s/sweep", "peak MiB/proc", "exchange s/sw",
-        "values/sweep"))
+    print("\n%-22s %9s %11s %9s %8s %7s %9s %13s %13s %12s  %s" % (
+        "run", "request s", "CPU s/proc", "smooth s", "set-up s", "sweeps", "s/sweep",
+        "peak MiB/proc", "exchange s/sw", "values/sweep", "load before"))
     for run in runs:
         exchange = per_sweep(run, "ExchangeSeconds") if "colours" in run else 0.0
         values = per_sweep(run, "ExchangeValues") if "colours" in run else 0.0
-        print("%-22s %9.1f %9.1f %7d %9.3f %12s %12.3f %12.0f" % (
-            run["name"], run["wall"], run["smoothing"], run["sweeps"],
-            run["smoothing"] / max(run["sweeps"], 1),
-            "/".join("%.0f" % p for p in run["peak"]), exchange, values))
+        print("%-22s %9.1f %11s %9.1f %8.1f %7d %9.3f %13s %13.3f %12.0f  %s" % (
+            run["name"], run["wall"], "/".join("%.1f" % c for c in run["cpu"]),
+            run["smoothing"], run["setup"], run["sweeps"],
+            sweep_seconds(run), "/".join("%.0f" % p for p in run["peak"]), exchange, values,
+            run["load"]))
+
+
+# Machine figures the scaling model assumes (not measured here): the latency of one small
+# message or of one step of a reduction tree, and the bandwidth of one rank's link.
+LATENCY = 5e-6
+BANDWIDTH = 1e9  # bytes per second
+
+
+def interface_growth(p):
+    """Interface of a recursive bisection into p pieces over that into 2: each level doubles
+    the cuts, each cut's area shrinks by 2^(-2/3), so sum over the levels of 2^(l/3)."""
+    return sum(2 ** (level / 3) for level in range(int(math.log2(p)))) if p > 1 else 0.0
+
+
+def hops(p):
+    """Latencies of one colour's end on p ranks: a message to each neighbour (at most 12 for a
+    bisection of a 3D mesh) and a reduction up and down a tree."""
+    return (min(p - 1, 12) + 2 * math.log2(p)) if p > 1 else 0.0
 
 
 def scaling_model(one, two, cells):
-    """The model of Documentation/distributed.md, evaluated on the measured figures:
-    T(P) = S/P * I(P) + C * k(P) * e + C * log2(P) * r + V(P) / P / B per sweep, where S is the
-    1-rank sweep time, C the colours of a sweep (one neighbour exchange and one agreement on
-    progress/abort after each), e the measured exchange cost per colour and neighbour on 2 ranks
-    (latency plus waiting for the slower rank), r the cost of one small reduction (taken as e),
-    I(P) the load imbalance (the 2-rank CPU imbalance compounding per bisection level),
-    V(P) = V(2) (P/2)^(1/3) the doubles sent per sweep (interfaces of a recursive bisection),
-    B the bandwidth of one rank (1e9 doubles/s assumed for shared memory), k(P) = min(P-1, 8)
-    neighbours per rank."""
+    """The model of Documentation/distributed.md, evaluated on the measured figures. Per sweep
+    on P ranks: T(P) = S / P + C (k(P) + 2 log2 P) a + 8 V(P) / P / B, where S is the 1-rank
+    sweep time, C the colours of a sweep (each ends in one exchange with the k(P) = min(P - 1,
+    12) neighbours and one reduction on progress and abort), a the latency, V(P) = V(2)
+    interface_growth(P) the doubles sent per sweep by all ranks (V(2) measured) and B the
+    bandwidth. The second column of times puts the latency measured on 2 ranks per colour in a
+    (on a shared machine: mostly waiting for the other rank to be scheduled)."""
     colours = two["colours"]
-    sweep1 = one["smoothing"] / max(one["sweeps"], 1)
-    exchange = per_sweep(two, "ExchangeSeconds")
+    sweep1 = sweep_seconds(one)
     values2 = per_sweep(two, "ExchangeValues")
-    per_colour = exchange / colours
-    cpu = [r["cpu_seconds"] for r in two["per_rank"]]
-    imbalance2 = max(cpu) / (sum(cpu) / len(cpu))
-    bandwidth = 1e9
-    print("\nScaling model per sweep: S = %.3f s (1 rank), C = %d colours, e = %.2e s per colour "
-          "(2 ranks), V(2) = %.0f doubles, I(2) = %.3f (CPU seconds of the ranks %s)"
-          % (sweep1, colours, per_colour, values2, imbalance2,
-             ", ".join("%.1f" % c for c in cpu)))
-    print("%6s %11s %11s %11s %11s %11s %9s" % ("ranks", "cells/rank", "compute s", "exchange s",
-                                               "reduce s", "volume s", "speed-up"))
+    measured = per_sweep(two, "ExchangeSeconds") / colours
+    print("\nScaling model per sweep: S = %.3f s (1 rank), C = %d colours, V(2) = %.0f doubles a "
+          "sweep (%.0f a colour), measured exchange time per colour on 2 ranks %.2e s; assumed "
+          "latency %.0e s, bandwidth %.0e B/s" % (sweep1, colours, values2, values2 / colours,
+                                                  measured, LATENCY, BANDWIDTH))
+    print("%6s %11s %11s %13s %13s %11s %10s %10s" % (
+        "ranks", "cells/rank", "compute s", "doubles/rank", "latency s", "volume s", "speed-up",
+        "(measured)"))
     for p in [1, 2, 4, 8, 16, 32, 64]:
-        levels = math.log2(p)
-        compute = sweep1 / p * (1 + (imbalance2 - 1) * levels)
-        exchange_p = colours * min(p - 1, 8) * per_colour
-        reduce_p = colours * levels * per_colour if p > 2 else 0.0
-        volume = values2 * (p / 2) ** (1 / 3) / p / bandwidth if p > 1 else 0.0
-        total = compute + exchange_p + reduce_p + volume
-        print("%6d %11.0f %11.4f %11.4f %11.4f %11.5f %9.1f" % (
-            p, cells / p, compute, exchange_p, reduce_p, volume, sweep1 / total))
+        per_rank = values2 * interface_growth(p) / p
+        volume = 8 * per_rank / BANDWIDTH
+        compute = sweep1 / p
+        latency = colours * hops(p) * LATENCY
+        slow = colours * hops(p) * measured / hops(2)
+        print("%6d %11.0f %11.4f %13.0f %13.5f %11.5f %10.1f %10.1f" % (
+            p, cells / p, compute, per_rank, latency, volume, sweep1 / (compute + latency + volume),
+            sweep1 / (compute + slow + volume)))
+
+
+def repeat(args):
+    """One round of the four runs, the load average noted before each; its ratios."""
+    runs = []
+    for make, count in ((hcsmooth, 1), (hcsmooth, 2), (pvbatch, 1), (pvbatch, 2)):
+        before = load()
+        runs.append(make(count, args.max_sweeps, benchmark.OUT))
+        runs[-1]["load"] = before
+    print_runs(runs)
+    t1, t2, r1, r2 = runs
+    for run in (r1, r2):
+        print(run["name"] + ":")
+        print_ranks(run)
+    # The cores this session got: CPU seconds over wall seconds. With the machine shared, a
+    # session's processes share one scheduler group (autogroup): when it gets one core or less,
+    # no run of it can be faster by running more processes or threads.
+    print("\ncores this session got (CPU s / wall s): %s" % ", ".join(
+        "%s %.2f" % (run["name"], sum(run["cpu"]) / run["wall"]) for run in runs))
+    ratios = {"threads": sweep_seconds(t1) / sweep_seconds(t2),
+              "ranks_cpu": r1["cpu"][0] / max(r2["cpu"]),
+              "ranks": sweep_seconds(r1) / sweep_seconds(r2),
+              "ranks_request": r1["wall"] / r2["wall"],
+              "memory": max(r2["peak"]) / r1["peak"][0],
+              "above": max(p - b for p, b in zip(r2["peak"], r2["baseline"])) /
+              (r1["peak"][0] - r1["baseline"][0])}
+    print("\nspeed-up per sweep: 2 threads / 1 thread %.2f, 2 ranks / 1 rank %.2f (target >= 1.7);"
+          " whole request, 2 ranks / 1 rank %.2f; CPU s of the request, 1 rank / busiest of 2 "
+          "ranks %.2f (the wall-time speed-up on 2 idle cores, at most)"
+          % (ratios["threads"], ratios["ranks"], ratios["ranks_request"], ratios["ranks_cpu"]))
+    print("peak memory per rank, 2 ranks / 1 rank: %.2f (target <= 0.6); pvbatch's own memory "
+          "before reading: %.0f MiB per process; above it, 2 ranks / 1 rank: %.2f"
+          % (ratios["memory"], r1["baseline"][0], ratios["above"]))
+    print("2-rank points bit-identical to hcsmooth (1 thread): %s" % identical_to(t1["output"], r2))
+    return runs, ratios
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--max-sweeps", type=int, default=100)
+    ap.add_argument("--repeats", type=int, default=1, help="rounds of the four runs")
     ap.add_argument("--keep", default=None, help="keep the outputs in DIR")
     args = ap.parse_args()
     benchmark.OUT = args.keep or tempfile.mkdtemp(prefix="hcs-ranks-")
     os.makedirs(benchmark.OUT, exist_ok=True)
     benchmark.ensure_generated(["propeller-1m"])
     ensure_pieces()
-    runs = [hcsmooth(1, args.max_sweeps, benchmark.OUT), hcsmooth(2, args.max_sweeps, benchmark.OUT),
-            pvbatch(1, args.max_sweeps, benchmark.OUT), pvbatch(2, args.max_sweeps, benchmark.OUT)]
-    print_runs(runs)
-    t1, t2, r1, r2 = runs
-    for run in (r1, r2):
-        print(run["name"] + ":")
-        print_ranks(run)
-    print("\nspeed-up per sweep: 2 threads / 1 thread %.2f, 2 ranks / 1 rank %.2f (target >= 1.7)"
-          % ((t1["smoothing"] / t1["sweeps"]) / (t2["smoothing"] / t2["sweeps"]),
-             (r1["smoothing"] / r1["sweeps"]) / (r2["smoothing"] / r2["sweeps"])))
-    print("peak memory per rank, 2 ranks / 1 rank: %.2f (target <= 0.6); pvbatch's own memory "
-          "before reading: %.0f MiB per process" % (max(r2["peak"]) / r1["peak"][0],
-                                                    r1["baseline"][0]))
-    print("2-rank points bit-identical to hcsmooth (1 thread): %s" % identical_to(t1["output"], r2))
-    scaling_model(r1, r2, r2["per_rank"][0]["cells_total"])
+    rounds = []
+    for r in range(args.repeats):
+        print("\n=== repeat %d of %d (%s)" % (r + 1, args.repeats, load()))
+        rounds.append(repeat(args))
+    if args.repeats > 1:
+        print("\nratios per repeat (speed-up of 2 threads, of 2 ranks per sweep, of 2 ranks per "
+              "request, CPU 1 rank / busiest of 2; memory per rank 2 ranks / 1 rank: peak, above "
+              "pvbatch's own):")
+        for r, (_, ratios) in enumerate(rounds):
+            print("  repeat %d: %.2f %.2f %.2f %.2f %.2f %.2f" % (
+                r + 1, ratios["threads"], ratios["ranks"], ratios["ranks_request"],
+                ratios["ranks_cpu"], ratios["memory"], ratios["above"]))
+    runs = rounds[-1][0]
+    scaling_model(runs[2], runs[3], sum(r["cells"] for r in runs[3]["per_rank"]))
     if not args.keep:
         shutil.rmtree(benchmark.OUT)
 

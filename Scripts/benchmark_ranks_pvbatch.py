@@ -1,6 +1,6 @@
 """One rank of Scripts/benchmark_ranks.py (mpiexec pvbatch --symmetric runs it on every rank):
-reads HCS_BENCH_INPUT (.vtu on one rank, a .pvtu of pieces on several), smooths it with one
-thread per rank and writes HCS_BENCH_OUT-rank<r>.json (request seconds, peak memory before
+reads HCS_BENCH_INPUT (a .pvtu of pieces), smooths it with one thread per rank and writes
+HCS_BENCH_OUT-rank<r>.json (request seconds and CPU seconds, peak memory before reading, after
 reading and at the end, the global history on rank 0, the colours) and .npz (this rank's points
 by global id, for the bit-identity check)."""
 import json
@@ -35,6 +35,7 @@ smoother = simple.HierarchicalCADSmoother(Input=reader, CADFileName=os.environ["
                                           NumberOfThreads=1,
                                           MaximumSweeps=int(os.environ["HCS_BENCH_SWEEPS"]))
 reader.UpdatePipeline()
+read = peak_mib()
 controller.Barrier()
 start = time.perf_counter()
 cpu = resource.getrusage(resource.RUSAGE_SELF)
@@ -55,12 +56,10 @@ np.savez("%s-rank%d.npz" % (os.environ["HCS_BENCH_OUT"], rank), points=points,
 dimension = out.GetPointData().GetArray("CADEntityDimension")
 by_dimension = np.bincount(vtk_to_numpy(dimension).astype(int), minlength=4).tolist() \
     if dimension is not None and out.GetNumberOfPoints() else [0, 0, 0, 0]
-cells = np.array([out.GetNumberOfCells()], dtype=np.int64)
-total = np.zeros(1, dtype=np.int64)
-controller.AllReduce(cells, total, 2)  # vtkCommunicator::SUM_OP
 json.dump({"rank": rank, "ranks": ranks, "request_seconds": seconds, "baseline_mib": baseline,
+           "read_mib": read,
            "peak_mib": peak_mib(), "cpu_seconds": cpu_seconds,
-           "nodes_by_dimension": by_dimension, "history": history, "points": int(out.GetNumberOfPoints()),
-           "cells": int(out.GetNumberOfCells()), "cells_total": int(total[0]),
+           "nodes_by_dimension": by_dimension, "history": history,
+           "points": int(out.GetNumberOfPoints()), "cells": int(out.GetNumberOfCells()),
            "colours": int(out.GetFieldData().GetArray("SmootherColours").GetValue(0))},
           open("%s-rank%d.json" % (os.environ["HCS_BENCH_OUT"], rank), "w"))
