@@ -11,15 +11,12 @@ Needs the built plugin (Scripts/build). Deterministic apart from the renderer's 
 import os
 import sys
 
-from paraview import simple
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import render_common as common  # noqa: E402
 
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "build")
-plugin = os.path.join(build, "lib", "paraview-plugins", "HierarchicalCADSmoother",
-                      "HierarchicalCADSmoother.so")
-simple.LoadPlugin(plugin, remote=False)
-data = os.path.join(root, "Data")
-out = os.path.join(root, "Documentation", "pictures")
+from paraview import simple  # noqa: E402
+
+common.load_plugin()
 
 
 def show_quality(source, view):
@@ -32,37 +29,16 @@ def show_quality(source, view):
     lut.RescaleTransferFunction(0.0, 1.0)
     lut.AutomaticRescaleRangeMode = "Never"
     lut.NanColor = [0.6, 0.6, 0.6]
-    display.SetScalarBarVisibility(view, True)
-    bar = simple.GetScalarBar(lut, view)
-    bar.Title = "Quality"
-    bar.ComponentTitle = ""
-    bar.TitleColor = [0, 0, 0]
-    bar.LabelColor = [0, 0, 0]
+    common.show_scalar_bar(display, lut, view, "Quality")
     return display
 
 
 def render(pairs, name, camera):
-    view = simple.CreateView("RenderView")
-    view.ViewSize = [900, 600]
-    view.OrientationAxesVisibility = 0
-    view.Background = [1, 1, 1]
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
+    view = common.new_view()
     for source in pairs:
         show_quality(source, view)
     camera(view)
-    simple.SaveScreenshot(os.path.join(out, name), view, ImageResolution=[900, 600])
-    simple.Delete(view)
-
-
-def gear_camera(view):
-    view.ResetCamera()
-    camera = view.GetActiveCamera()
-    camera.Elevation(35)
-    camera.Azimuth(20)
-    view.ResetCamera()
+    common.save(view, name)
 
 
 def flat_camera(view):
@@ -77,14 +53,7 @@ def render_displacement(smoothed, camera):
     """Arrows from each node's input position to its smoothed one (true length), coloured by
     SmoothingStage, over the smoothed mesh (dark) and the input mesh (light): Warp By Vector with
     scale -1 takes the nodes of the output back to where they started."""
-    view = simple.CreateView("RenderView")
-    view.ViewSize = [900, 600]
-    view.OrientationAxesVisibility = 0
-    view.Background = [1, 1, 1]
-    try:
-        view.UseColorPaletteForBackground = 0
-    except AttributeError:
-        pass
+    view = common.new_view()
     mesh = simple.Show(smoothed, view)
     mesh.SetRepresentationType("Wireframe")
     mesh.AmbientColor = mesh.DiffuseColor = [0.3, 0.3, 0.3]
@@ -108,25 +77,19 @@ def render_displacement(smoothed, camera):
     stages.InterpretValuesAsCategories = 1
     stages.Annotations = ["1", "curves", "2", "surfaces", "3", "volume (face)"]
     stages.IndexedColors = [0.85, 0.1, 0.1, 0.1, 0.6, 0.1, 0.1, 0.3, 0.85]
-    shown.SetScalarBarVisibility(view, True)
-    bar = simple.GetScalarBar(stages, view)
-    bar.Title = "moved by stage"
-    bar.ComponentTitle = ""
-    bar.TitleColor = [0, 0, 0]
-    bar.LabelColor = [0, 0, 0]
+    common.show_scalar_bar(shown, stages, view, "moved by stage")
     camera(view)
-    simple.SaveScreenshot(os.path.join(out, "fig1_displacement.png"), view,
-                          ImageResolution=[900, 600])
-    simple.Delete(view)
+    common.save(view, "fig1_displacement.png")
 
 
 for mesh, step, tag, camera in (
-        ("gear_half_randomized.msh", "gear_half.step", "gear", gear_camera),
+        ("gear_half_randomized.msh", "gear_half.step", "gear", common.gear_camera),
         ("fig1_face.msh", "fig1_face.step", "fig1_quads", flat_camera)):
-    reader = simple.GmshCADMeshReader(FileName=os.path.join(data, mesh),
-                                      CADFileName=os.path.join(data, step))
+    reader = simple.GmshCADMeshReader(FileName=os.path.join(common.DATA, mesh),
+                                      CADFileName=os.path.join(common.DATA, step))
     before = simple.MeshDistortionQuality(Input=reader)
-    after = simple.HierarchicalCADSmoother(Input=reader, CADFileName=os.path.join(data, step))
+    after = simple.HierarchicalCADSmoother(Input=reader,
+                                           CADFileName=os.path.join(common.DATA, step))
     render([before], "%s_input.png" % tag, camera)
     render([after], "%s_smoothed.png" % tag, camera)
     if tag == "fig1_quads":

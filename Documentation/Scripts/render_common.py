@@ -1,0 +1,54 @@
+"""What the picture scripts of Documentation/Scripts share: the plugin of a build loaded into
+ParaView, the paths, a white 900x600 view, scalar bars in black, the gear's camera, the save.
+Imported by render_pictures.py and render_ranks.py (run with pvpython or pvbatch)."""
+import os
+import sys
+
+from paraview import simple
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DATA = os.path.join(ROOT, "Data")
+OUT = os.path.join(ROOT, "Documentation", "pictures")
+SIZE = [900, 600]
+
+
+def load_plugin():
+    """Loads the plugin of the build named by the first argument (default build/)."""
+    build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "build")
+    simple.LoadPlugin(os.path.join(build, "lib", "paraview-plugins", "HierarchicalCADSmoother",
+                                   "HierarchicalCADSmoother.so"), remote=False)
+
+
+def new_view():
+    view = simple.CreateView("RenderView")
+    view.ViewSize = SIZE
+    view.OrientationAxesVisibility = 0
+    view.Background = [1, 1, 1]
+    try:
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    return view
+
+
+def show_scalar_bar(display, lut, view, title):
+    display.SetScalarBarVisibility(view, True)
+    bar = simple.GetScalarBar(lut, view)
+    bar.Title = title
+    bar.ComponentTitle = ""
+    bar.TitleColor = [0, 0, 0]
+    bar.LabelColor = [0, 0, 0]
+
+
+def gear_camera(view):
+    view.ResetCamera()
+    camera = view.GetActiveCamera()
+    camera.Elevation(35)
+    camera.Azimuth(20)
+    view.ResetCamera()
+
+
+def save(view, name):
+    """Documentation/pictures/<name>, then the view is deleted."""
+    simple.SaveScreenshot(os.path.join(OUT, name), view, ImageResolution=SIZE)
+    simple.Delete(view)
