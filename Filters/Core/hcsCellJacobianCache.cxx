@@ -229,35 +229,12 @@ double CellJacobianCache::DerivativesImpl(long long c,
   {
     const Eigen::Map<const Vector> b(B + N * q);
     const Matrix Sq = Eigen::Map<const RowMatrix>(S + q * N * N) + u * b.transpose();
-    double P, dP, d2P;
-    if (!DistortionDeterminantFactor<N>(Sq.determinant(), delta, P, dP, d2P))
+    const double w = tables.Weights[static_cast<std::size_t>(q)];
+    if (!AccumulateNodeDerivatives<N>(Sq, b, w, delta, exponent, f, g, H))
     {
       g.setZero();
       H.setZero();
       return std::numeric_limits<double>::infinity();
-    }
-    const double F = Sq.squaredNorm();
-    const Vector s = Sq * b;
-    const Vector cb = Cofactor<N>(Sq) * b;
-    const double eta = F * P / N;
-    const Vector gradEta = (2.0 * P * s + F * dP * cb) / N;
-    Matrix hessEta = (2.0 * P * b.squaredNorm() / N) * Matrix::Identity();
-    hessEta.noalias() += (2.0 * dP / N) * (s * cb.transpose() + cb * s.transpose());
-    hessEta.noalias() += (F * d2P / N) * (cb * cb.transpose());
-    const double w = tables.Weights[static_cast<std::size_t>(q)];
-    const double e = eta - 1.0;
-    if (exponent == 2.0)
-    {
-      f += 0.5 * w * e * e;
-      g += (w * e) * gradEta;
-      H += w * (gradEta * gradEta.transpose() + e * hessEta);
-    }
-    else
-    {
-      double first, second;
-      f += w * DistortionPenalty(e, exponent, first, second);
-      g += (w * first) * gradEta;
-      H += w * (second * gradEta * gradEta.transpose() + first * hessEta);
     }
   }
   return f;

@@ -66,6 +66,20 @@ double PointwiseDistortionDerivatives(const Eigen::Matrix<double, N, N>& S,
   Eigen::Matrix<double, N, N>& gradient,
   Eigen::Matrix<double, N * N, N * N>& hessian);
 
+/// One point's share of the element objective's derivatives with respect to node a (the
+/// closed forms above): S at the point, b the node's ideal gradient there, w the point's weight;
+/// adds w phi(eta* - 1) to f and its node gradient and Hessian to g and H. False (and nothing
+/// added) when the point is inverted with delta = 0.
+template<int N>
+bool AccumulateNodeDerivatives(const Eigen::Matrix<double, N, N>& S,
+  const Eigen::Map<const Eigen::Matrix<double, N, 1>>& b,
+  double w,
+  double delta,
+  double exponent,
+  double& f,
+  Eigen::Map<Eigen::Matrix<double, N, 1>>& g,
+  Eigen::Map<Eigen::Matrix<double, N, N, Eigen::RowMajor>>& H);
+
 /// S at quadrature point q of the reference element for node coordinates X (node-major,
 /// Dimension doubles per node).
 template<int N>
@@ -331,6 +345,49 @@ inline double PointwiseDistortionDerivatives(const Eigen::Matrix<double, N, N>& 
     }
   }
   return F * P / N;
+}
+
+template<int N>
+inline bool AccumulateNodeDerivatives(const Eigen::Matrix<double, N, N>& S,
+  const Eigen::Map<const Eigen::Matrix<double, N, 1>>& b,
+  double w,
+  double delta,
+  double exponent,
+  double& f,
+  Eigen::Map<Eigen::Matrix<double, N, 1>>& g,
+  Eigen::Map<Eigen::Matrix<double, N, N, Eigen::RowMajor>>& H)
+{
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  double P, dP, d2P;
+  if (!DistortionDeterminantFactor<N>(S.determinant(), delta, P, dP, d2P))
+  {
+    return false;
+  }
+  // Moving node a by u changes S by u b^T: see the header for the closed forms.
+  const double F = S.squaredNorm();
+  const Vector s = S * b;
+  const Vector c = Cofactor<N>(S) * b;
+  const double eta = F * P / N;
+  const Vector gradEta = (2.0 * P * s + F * dP * c) / N;
+  Matrix hessEta = (2.0 * P * b.squaredNorm() / N) * Matrix::Identity();
+  hessEta.noalias() += (2.0 * dP / N) * (s * c.transpose() + c * s.transpose());
+  hessEta.noalias() += (F * d2P / N) * (c * c.transpose());
+  const double e = eta - 1.0;
+  if (exponent == 2.0)
+  {
+    f += 0.5 * w * e * e;
+    g += (w * e) * gradEta;
+    H += w * (gradEta * gradEta.transpose() + e * hessEta);
+  }
+  else
+  {
+    double first, second;
+    f += w * DistortionPenalty(e, exponent, first, second);
+    g += (w * first) * gradEta;
+    H += w * (second * gradEta * gradEta.transpose() + first * hessEta);
+  }
+  return true;
 }
 
 template<int N>
