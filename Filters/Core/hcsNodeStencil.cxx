@@ -59,40 +59,42 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
     const auto cell = static_cast<std::size_t>(topology.NodeCells[slot]);
     const int a = topology.NodeLocalIndex[slot];
     const ReferenceElement& ref = objective.CellRule(static_cast<long long>(cell));
-    const long long* nodes = mesh.CellConnectivity.data() + mesh.CellOffsets[cell];
     // Each cell keeps its own delta (the scale-free regularization: delta per cell).
-    const double delta = objective.CellDelta(static_cast<long long>(cell));
+    const CellView view{ mesh.CellConnectivity.data() + mesh.CellOffsets[cell],
+      a,
+      coordinates,
+      y0,
+      objective.CellDelta(static_cast<long long>(cell)) };
     const CellJacobianCache* cache = objective.JacobianCache();
     if (cache != nullptr && cache->Covers(static_cast<long long>(cell)))
     {
-      term = AddStoredCellTerms<N>(
-        *cache, static_cast<long long>(cell), nodes[a], a, coordinates, y0, delta, term);
+      term = AddStoredCellTerms<N>(*cache, static_cast<long long>(cell), view, term);
       continue;
     }
     // The linear cells with their node count known at compile time (unrolled loops).
     switch (ref.NumberOfNodes())
     {
       case 3:
-        term = AddCellTerms<N, 3>(ref, nodes, a, coordinates, y0, delta, term);
+        term = AddCellTerms<N, 3>(ref, view, term);
         break;
       case 4:
-        term = AddCellTerms<N, 4>(ref, nodes, a, coordinates, y0, delta, term);
+        term = AddCellTerms<N, 4>(ref, view, term);
         break;
       case 5:
-        term = AddCellTerms<N, 5>(ref, nodes, a, coordinates, y0, delta, term);
+        term = AddCellTerms<N, 5>(ref, view, term);
         break;
       case 6:
-        term = AddCellTerms<N, 6>(ref, nodes, a, coordinates, y0, delta, term);
+        term = AddCellTerms<N, 6>(ref, view, term);
         break;
       case 8:
-        term = AddCellTerms<N, 8>(ref, nodes, a, coordinates, y0, delta, term);
+        term = AddCellTerms<N, 8>(ref, view, term);
         break;
       default:
-        term = AddCellTerms<N, 0>(ref, nodes, a, coordinates, y0, delta, term);
+        term = AddCellTerms<N, 0>(ref, view, term);
         break;
     }
     // Lagrange cells (a 6-node triangle of order 2 too): their node samples.
-    term = AddSampleTerms<N>(ref, nodes, a, coordinates, y0, delta, term);
+    term = AddSampleTerms<N>(ref, view, term);
   }
 }
 
@@ -101,23 +103,20 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
 // instead of Q x nodes outer products (125 nodes per point for a hexahedron of order 4).
 template<int N>
 NodeStencil::Term* NodeStencil::AddStoredCellTerms(const CellJacobianCache& cache,
-  long long cell,
-  long long node,
-  int a,
-  const double* coordinates,
-  const double* y0,
-  double delta,
+  long long cellId,
+  const CellView& cell,
   Term* term) const
 {
-  const double* S = cache.CurrentJacobians(cell, coordinates);
-  const double* B = cache.NodeGradients(cell, a);
-  const double* weights = cache.Weights(cell);
+  const double* S = cache.CurrentJacobians(cellId, cell.Coordinates);
+  const double* B = cache.NodeGradients(cellId, cell.A);
+  const double* weights = cache.Weights(cellId);
+  const long long node = cell.Nodes[cell.A];
   double u[N];
   for (int r = 0; r < N; ++r)
   {
-    u[r] = coordinates[N * node + r] - y0[r];
+    u[r] = cell.Coordinates[N * node + r] - cell.Y0[r];
   }
-  for (int q = 0; q < cache.Points(cell); ++q, ++term)
+  for (int q = 0; q < cache.Points(cellId); ++q, ++term)
   {
     const double* b = B + N * q;
     double Sq[N * N];
@@ -128,7 +127,7 @@ NodeStencil::Term* NodeStencil::AddStoredCellTerms(const CellJacobianCache& cach
         Sq[N * r + c] = S[N * N * q + N * r + c] - u[r] * b[c];
       }
     }
-    SetTerm<N>(Sq, b, weights[q], delta, *term);
+    SetTerm<N>(Sq, b, weights[q], cell.Delta, *term);
   }
   return term;
 }
@@ -137,13 +136,11 @@ NodeStencil::Term* NodeStencil::AddStoredCellTerms(const CellJacobianCache& cach
 // at the nodes, as in ElementObjective.
 template<int N>
 NodeStencil::Term* NodeStencil::AddSampleTerms(const ReferenceElement& ref,
-  const long long* nodes,
-  int a,
-  const double* coordinates,
-  const double* y0,
-  double delta,
+  const CellView& cell,
   Term* term) const
 {
+  const long long* nodes = cell.Nodes;
+  const int a = cell.A;
   const int count = ref.NumberOfNodes();
   for (int s = 0; s < ref.NumberOfSamplePoints(); ++s, ++term)
   {
@@ -153,14 +150,14 @@ NodeStencil::Term* NodeStencil::AddSampleTerms(const ReferenceElement& ref,
     {
       for (int r = 0; r < N && i != a; ++r)
       {
-        const double x = coordinates[N * nodes[i] + r] - y0[r];
+        const double x = cell.Coordinates[N * nodes[i] + r] - cell.Y0[r];
         for (int c = 0; c < N; ++c)
         {
           S[N * r + c] += x * B[N * i + c];
         }
       }
     }
-    SetTerm<N>(S, B + N * a, ref.SampleWeight(s), delta, *term);
+    SetTerm<N>(S, B + N * a, ref.SampleWeight(s), cell.Delta, *term);
   }
   return term;
 }
@@ -170,13 +167,13 @@ NodeStencil::Term* NodeStencil::AddSampleTerms(const ReferenceElement& ref,
 // exact far from the origin too, with node a dropping out.
 template<int N, int K>
 NodeStencil::Term* NodeStencil::AddCellTerms(const ReferenceElement& ref,
-  const long long* nodes,
-  int a,
-  const double* coordinates,
-  const double* y0,
-  double delta,
+  const CellView& cell,
   Term* term) const
 {
+  const long long* nodes = cell.Nodes;
+  const int a = cell.A;
+  const double* coordinates = cell.Coordinates;
+  const double* y0 = cell.Y0;
   const int count = K > 0 ? K : ref.NumberOfNodes();
   constexpr int Gathered = K > 0 ? K : 1;
   double X[Gathered * N]; // relative coordinates, once per cell (K > 0)
@@ -210,7 +207,7 @@ NodeStencil::Term* NodeStencil::AddCellTerms(const ReferenceElement& ref,
         }
       }
     }
-    SetTerm<N>(S, B + N * a, ref.Weight(q), delta, *term);
+    SetTerm<N>(S, B + N * a, ref.Weight(q), cell.Delta, *term);
   }
   return term;
 }

@@ -70,31 +70,24 @@ private:
   const Term* Terms() const { return Overflow_.empty() ? Inline_.data() : Overflow_.data(); }
   template<int N>
   void Build(const LocalObjective& objective, const double* y0);
+  // One cell around the node, as every Add*Terms reads it.
+  struct CellView
+  {
+    const long long* Nodes;    // the cell's nodes (VTK order)
+    int A;                     // the stencil's node among them
+    const double* Coordinates; // the working coordinates, element coordinates
+    const double* Y0;          // x0 in element coordinates
+    double Delta;              // the cell's delta
+  };
   template<int N, int K>
-  Term* AddCellTerms(const ReferenceElement& ref,
-    const long long* nodes,
-    int a,
-    const double* coordinates,
-    const double* y0,
-    double delta,
-    Term* term) const;
+  Term* AddCellTerms(const ReferenceElement& ref, const CellView& cell, Term* term) const;
   template<int N>
   Term* AddStoredCellTerms(const CellJacobianCache& cache,
-    long long cell,
-    long long node,
-    int a,
-    const double* coordinates,
-    const double* y0,
-    double delta,
+    long long cellId,
+    const CellView& cell,
     Term* term) const;
   template<int N>
-  Term* AddSampleTerms(const ReferenceElement& ref,
-    const long long* nodes,
-    int a,
-    const double* coordinates,
-    const double* y0,
-    double delta,
-    Term* term) const;
+  Term* AddSampleTerms(const ReferenceElement& ref, const CellView& cell, Term* term) const;
   template<int N>
   void SetTerm(const double* S, const double* b, double weight, double delta, Term& term) const;
   template<int N>
