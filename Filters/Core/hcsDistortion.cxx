@@ -89,14 +89,11 @@ double NodeDerivativesImpl(const ReferenceElement& ref,
   return f;
 }
 
+// The determinants at the corner frames and (Lagrange elements) at the nodes, folded into
+// `minimum`: the part of the minimum determinant that does not come from quadrature points.
 template<int N>
-double MinimumDeterminantImpl(const ReferenceElement& ref, const double* X)
+double MinimumFrameDeterminant(const ReferenceElement& ref, const double* X, double minimum)
 {
-  double minimum = Infinity;
-  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
-  {
-    minimum = std::min(minimum, QuadratureJacobian<N>(ref, X, q).determinant());
-  }
   for (int k = 0; k < ref.NumberOfCornerFrames(); ++k)
   {
     minimum = std::min(minimum, CornerJacobian<N>(ref, X, k).determinant());
@@ -107,6 +104,79 @@ double MinimumDeterminantImpl(const ReferenceElement& ref, const double* X)
     minimum = std::min(minimum, SampleJacobian<N>(ref, X, s).determinant());
   }
   return minimum;
+}
+
+template<int N>
+double MinimumDeterminantImpl(const ReferenceElement& ref, const double* X)
+{
+  double minimum = Infinity;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    minimum = std::min(minimum, QuadratureJacobian<N>(ref, X, q).determinant());
+  }
+  return MinimumFrameDeterminant<N>(ref, X, minimum);
+}
+
+// The quality needs S_q twice, for the minimum determinant and for the distortion sum: an
+// element with few quadrature points (every linear one) keeps them from the first for the
+// second. Why: the step guard evaluates the quality of every cell around a node at each
+// accepted trial, a third of a visit's time on tetrahedra (Documentation/performance.md).
+constexpr int KeptQuadraturePoints = 16;
+
+template<int N>
+struct QuadratureJacobians
+{
+  Eigen::Matrix<double, N, N> S[KeptQuadraturePoints];
+  double Determinant[KeptQuadraturePoints];
+  bool Kept = false; // false: too many points, recomputed where needed
+};
+
+// MinimumDeterminantImpl, keeping S_q and det S_q in `kept` when they fit (same values).
+template<int N>
+double MinimumDeterminantKeeping(const ReferenceElement& ref,
+  const double* X,
+  QuadratureJacobians<N>& kept)
+{
+  const int points = ref.NumberOfQuadraturePoints();
+  kept.Kept = points <= KeptQuadraturePoints;
+  if (!kept.Kept)
+  {
+    return MinimumDeterminantImpl<N>(ref, X);
+  }
+  double minimum = Infinity;
+  for (int q = 0; q < points; ++q)
+  {
+    kept.S[q] = QuadratureJacobian<N>(ref, X, q);
+    kept.Determinant[q] = kept.S[q].determinant();
+    minimum = std::min(minimum, kept.Determinant[q]);
+  }
+  return MinimumFrameDeterminant<N>(ref, X, minimum);
+}
+
+// sum_q W_q eta(S_q)^2 (delta = 0), from the kept S_q when there are; eta as PointwiseDistortion.
+template<int N>
+double SquaredDistortion(const ReferenceElement& ref,
+  const double* X,
+  const QuadratureJacobians<N>& kept)
+{
+  double sum = 0.0;
+  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+  {
+    double eta;
+    if (kept.Kept)
+    {
+      double P;
+      eta = DistortionDeterminantPower<N>(kept.Determinant[q], 0.0, P)
+              ? kept.S[q].squaredNorm() * P / N
+              : Infinity;
+    }
+    else
+    {
+      eta = PointwiseDistortion<N>(QuadratureJacobian<N>(ref, X, q), 0.0);
+    }
+    sum += ref.Weight(q) * eta * eta;
+  }
+  return sum;
 }
 
 template<int N>
@@ -154,6 +224,14 @@ double MinimumScaledJacobianImpl(const ReferenceElement& ref, const double* X)
 // samples include the points that decide (JacobianValidity::SamplesDecide) need none.
 JacobianVerdict CertifyPositiveSamples(const ReferenceElement& ref, const double* X)
 {
+  // A linear simplex has a constant determinant: one positive sample decides. Said here, not
+  // only by the certificate's SamplesDecide, because its lookup cost 2 % of a tetrahedral run
+  // (the step guard asks at every accepted trial for every cell around the node).
+  if (ref.Order() == 1 &&
+      (ref.Type() == ElementType::Tetrahedron || ref.Type() == ElementType::Triangle))
+  {
+    return JacobianVerdict::Valid;
+  }
   const JacobianValidity& validity = JacobianValidity::Get(ref.Type(), ref.Order());
   return validity.SamplesDecide() ? JacobianVerdict::Valid : validity.Certify(X).Verdict;
 }
@@ -162,7 +240,8 @@ template<int N>
 ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
 {
   ElementQuality result;
-  result.MinimumDeterminant = MinimumDeterminantImpl<N>(ref, X);
+  QuadratureJacobians<N> kept;
+  result.MinimumDeterminant = MinimumDeterminantKeeping<N>(ref, X, kept);
   result.MinimumScaledJacobian = MinimumScaledJacobianImpl<N>(ref, X);
   result.Validity =
     result.MinimumDeterminant > 0.0 ? CertifyPositiveSamples(ref, X) : JacobianVerdict::Inverted;
@@ -173,14 +252,8 @@ ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
     result.Quality = 0.0;
     return result;
   }
-  double sum = 0.0;
-  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
-  {
-    const double eta = PointwiseDistortion<N>(QuadratureJacobian<N>(ref, X, q), 0.0);
-    sum += ref.Weight(q) * eta * eta;
-  }
   // ||1||_e = 1 for the unit-measure ideal element (sum of weights is 1).
-  result.Distortion = std::sqrt(sum);
+  result.Distortion = std::sqrt(SquaredDistortion<N>(ref, X, kept));
   result.Quality = 1.0 / result.Distortion;
   return result;
 }
@@ -188,18 +261,13 @@ ElementQuality QualityImpl(const ReferenceElement& ref, const double* X)
 template<int N>
 double ProvedQualityImpl(const ReferenceElement& ref, const double* X)
 {
-  if (!(MinimumDeterminantImpl<N>(ref, X) > 0.0) ||
+  QuadratureJacobians<N> kept;
+  if (!(MinimumDeterminantKeeping<N>(ref, X, kept) > 0.0) ||
       CertifyPositiveSamples(ref, X) != JacobianVerdict::Valid)
   {
     return 0.0;
   }
-  double sum = 0.0;
-  for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
-  {
-    const double eta = PointwiseDistortion<N>(QuadratureJacobian<N>(ref, X, q), 0.0);
-    sum += ref.Weight(q) * eta * eta;
-  }
-  return 1.0 / std::sqrt(sum);
+  return 1.0 / std::sqrt(SquaredDistortion<N>(ref, X, kept));
 }
 
 template<int N>

@@ -1,6 +1,7 @@
 // The distortion measure and quality: invariance, the regular elements, closed forms.
 #include "hcsDistortion.h"
 #include "hcsDistortionTestUtilities.h"
+#include "hcsJacobianValidity.h"
 
 #include <gtest/gtest.h>
 
@@ -61,6 +62,50 @@ TEST(Distortion, ReflectedElementsAreInverted)
     EXPECT_NEAR(quality.MinimumScaledJacobian, -1.0, 1e-12);
     EXPECT_TRUE(std::isinf(ElementObjective(ref, X.data(), 0.0)));
     EXPECT_TRUE(std::isfinite(ElementObjective(ref, X.data(), 0.1)));
+  }
+}
+
+// The quality of a cell from its definition, piece by piece: proved valid (positive at every
+// quadrature point, corner frame and, by the full certificate, everywhere), then
+// 1 / sqrt(sum_q W_q eta(S_q)^2). EvaluateElementQuality and ProvedQuality keep S_q between the
+// determinant test and the sum, and skip the certificate of linear simplices: the same numbers.
+TEST(Distortion, QualityEqualsItsDefinitionBitForBit)
+{
+  std::mt19937 rng(11);
+  for (ElementType type : AllElementTypes)
+  {
+    for (int order : { 1, 2 })
+    {
+      if (order == 2 && type == ElementType::Pyramid)
+      {
+        continue; // no Lagrange pyramids
+      }
+      const ReferenceElement& ref = ReferenceElement::Get(type, order);
+      for (int k = 0; k < 200; ++k)
+      {
+        const std::vector<double> X = PerturbedElement(ref, k % 2 == 0 ? 0.25 : 0.6, rng);
+        double minimum = ElementMinimumDeterminant(ref, X.data());
+        const bool valid =
+          minimum > 0.0 &&
+          JacobianValidity::Get(type, order).Certify(X.data()).Verdict == JacobianVerdict::Valid;
+        double sum = 0.0;
+        for (int q = 0; q < ref.NumberOfQuadraturePoints(); ++q)
+        {
+          const double eta =
+            ref.Dimension() == 2
+              ? PointwiseDistortion<2>(QuadratureJacobian<2>(ref, X.data(), q), 0.0)
+              : PointwiseDistortion<3>(QuadratureJacobian<3>(ref, X.data(), q), 0.0);
+          sum += ref.Weight(q) * eta * eta;
+        }
+        const double expected = valid ? 1.0 / std::sqrt(sum) : 0.0;
+        const ElementQuality quality = EvaluateElementQuality(ref, X.data());
+        EXPECT_EQ(quality.Quality, expected) << ElementTypeName(type) << order << " " << k;
+        EXPECT_EQ(quality.MinimumDeterminant, minimum)
+          << ElementTypeName(type) << order << " " << k;
+        EXPECT_EQ(ProvedQuality(ref, X.data()), expected)
+          << ElementTypeName(type) << order << " " << k;
+      }
+    }
   }
 }
 
