@@ -631,6 +631,9 @@ bool WriteOutputs(const Options& o, vtkUnstructuredGrid* smoothed, vtkTable* his
       writer->SetFileName(file.c_str());
       writer->SetDataModeToAppended();
       writer->SetCompressorTypeToZLib();
+      // zlib's fastest level: half the CPU of VTK's default (5) on the 1M-tet propeller
+      // (1.2 s instead of 2.2 s) for a file 1 % larger (Documentation/performance.md).
+      writer->SetCompressionLevel(1);
       return writer->Write() == 1 && messages->Errors == 0;
     });
   const bool historyWritten = !meshWritten || o.History.empty() || !history ||
