@@ -15,6 +15,10 @@ performance issue with the measured figure. A benchmark: it prints, it never fai
     side with ratios to the first, e.g. --variants "paper=--active-set 0;default=;p6=--exponent 6"
     plot: Documentation/pictures/sweeps_<case>.png of the variants' histories (plot_history.py)
     peers: MSQ_DRIVER=/path/msq_driver UNTANGLE3D=/path/untangle3d Scripts/benchmark --peers
+    baseline: --baseline /path/to/other/hcsmooth runs that binary (an earlier build) alternately
+    with this one on every case and thread count and prints before/after CPU ratios, with
+    whether the nodes are bit-identical. The load average is printed at the start and the end:
+    on a shared machine compare the ratios of one run, not figures of different runs.
 """
 import argparse
 import csv
@@ -29,7 +33,7 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DATA = os.path.join(ROOT, "Data")
 GENERATED = os.path.join(DATA, "generated")
-HCSMOOTH = os.path.join(ROOT, "build", "bin", "hcsmooth")
+HCSMOOTH = os.environ.get("HCSMOOTH", os.path.join(ROOT, "build", "bin", "hcsmooth"))
 PEER_MESHES = os.path.join(ROOT, "Scripts", "peer_meshes.py")
 
 # name: (mesh, CAD, extra hcsmooth flags, untangled reference mesh for untangle3d or None)
@@ -104,11 +108,11 @@ def read_points(vtu):
     return numpy_support.vtk_to_numpy(reader.GetOutput().GetPoints().GetData()).copy()
 
 
-def smooth(name, threads, extra=(), tag=""):
+def smooth(name, threads, extra=(), tag="", binary=None):
     mesh, cad, flags, _ = CASES[name]
     out = os.path.join(OUT, "%s-t%d%s.vtu" % (name, threads, tag))
     csv_path = out[:-4] + ".csv"
-    command = [HCSMOOTH, os.path.join(DATA, mesh), "--cad", os.path.join(DATA, cad), "-o", out,
+    command = [binary or HCSMOOTH, os.path.join(DATA, mesh), "--cad", os.path.join(DATA, cad), "-o", out,
                "--history", csv_path, "--threads", str(threads), "-q"] + flags + list(extra)
     wall, peak, _ = run(command)
     h = history(csv_path)
@@ -185,6 +189,43 @@ def input_vtu(name):
     return out
 
 
+def process_mebibytes(binary):
+    """Peak memory of hcsmooth on a tiny mesh: the libraries it maps (VTK, OpenCASCADE, gmsh,
+    MPI), part of every peak figure whatever the mesh."""
+    out = os.path.join(OUT, "tiny.vtu")
+    _, peak, _ = run([binary, os.path.join(DATA, "tiny_box_tet.msh"), "--cad",
+                      os.path.join(DATA, "tiny_box.step"), "-o", out, "-q"])
+    return peak
+
+
+def load_average():
+    with open("/proc/loadavg") as f:
+        return " ".join(f.read().split()[:3])
+
+
+def baseline_runs(names, threads, baseline, repeat):
+    """Each case and thread count with the baseline binary and with this build, alternately."""
+    rows = []
+    for name in names:
+        for t in threads:
+            before, after = [], []
+            for _ in range(repeat):
+                before.append(smooth(name, t, tag="-baseline", binary=baseline))
+                after.append(smooth(name, t))
+            b = min(before, key=lambda r: r["cpu"])
+            a = min(after, key=lambda r: r["cpu"])
+            same = np.array_equal(read_points(b["output"]), read_points(a["output"]))
+            rows.append((name, t, b["cpu"], a["cpu"], a["cpu"] / b["cpu"], b["wall"], a["wall"],
+                         b["sweeps"], a["sweeps"], b["peak"], a["peak"],
+                         "identical" if same else "DIFFERENT"))
+    print_table("before (--baseline) / after (this build), alternately; CPU: user + system of the "
+                "whole run, best of --repeat",
+                ["case", "threads", "CPU before", "CPU after", "ratio", "wall before",
+                 "wall after", "sweeps b.", "sweeps a.", "MiB before", "MiB after", "nodes"],
+                rows, ["%s", "%d", "%.2f", "%.2f", "%.3f", "%.2f", "%.2f", "%d", "%d", "%.0f",
+                       "%.0f", "%s"])
+
+
 def print_table(title, header, rows, formats):
     print("\n" + title)
     widths = [max(len(h), 10) for h in header]
@@ -240,6 +281,8 @@ def main():
                     help="with --variants: skip the thread-scaling runs")
     ap.add_argument("--plot", action="store_true",
                     help="plot the variants' histories into Documentation/pictures")
+    ap.add_argument("--baseline", default=None,
+                    help="another hcsmooth binary to compare with, run alternately (see above)")
     ap.add_argument("--keep", default=os.path.join(ROOT, "build", "benchmark"),
                     help="folder for outputs (default build/benchmark)")
     args = ap.parse_args()
@@ -250,6 +293,11 @@ def main():
         names.append("propeller-1m")
     threads = [int(t) for t in args.threads.split(",")]
     ensure_generated(names)
+    print("load average at the start: %s (%d cores)" % (load_average(), os.cpu_count()))
+    if args.baseline:
+        baseline_runs(names, threads, os.path.abspath(args.baseline), args.repeat)
+        print("load average at the end: %s" % load_average())
+        return
 
     results = {}
     for name in names:
@@ -307,8 +355,13 @@ def main():
     if "propeller-1m" in names and results:
         r = results[("propeller-1m", max(threads))]
         grid = grid_mebibytes(os.path.join(DATA, CASES["propeller-1m"][0]))
+        libraries = process_mebibytes(HCSMOOTH)
         print("\n1M-tet propeller: %.2f s wall (target <= 15 s), peak %.0f MiB = %.2f x the input "
-              "grid's %.0f MiB (target <= 2)" % (r["wall"], r["peak"], r["peak"] / grid, grid))
+              "grid's %.0f MiB (target <= 2); without the %.0f MiB hcsmooth takes on a tiny mesh "
+              "(its libraries): %.0f MiB = %.2f x" % (r["wall"], r["peak"], r["peak"] / grid, grid,
+                                                      libraries, r["peak"] - libraries,
+                                                      (r["peak"] - libraries) / grid))
+    print("load average at the end: %s" % load_average())
 
 
 if __name__ == "__main__":

@@ -6,15 +6,19 @@
 // jittered structured mesh (Kuhn tetrahedra: 24 cells per node; hexahedra: 8 cells of 16
 // quadrature points): setting up its NodeStencil, a value and a derivative evaluation through
 // the stencil and through LocalObjective, and a whole SolveVolumeNode. The counter "terms" is
-// the number of (cell, quadrature point) terms of the node; Documentation/performance.md turns
+// the number of (cell, quadrature point) terms of the node; VisitVolumeNodeGuarded adds the
+// default validity guard's checks. Documentation/performance.md turns
 // these times into flops per cycle against the derived bound.
 #include "../Core/TestHierarchicalSmootherGeometry.h"
 
 #include "hcsDistortion.h"
 #include "hcsLocalObjective.h"
+#include "hcsMeshState.h"
 #include "hcsNodeSolver.h"
 #include "hcsNodeStencil.h"
+#include "hcsParallel.h"
 #include "hcsReferenceElement.h"
+#include "hcsStepGuard.h"
 
 #include <benchmark/benchmark.h>
 
@@ -213,6 +217,43 @@ void VisitVolumeNode(benchmark::State& state, bool tetrahedra)
     static_cast<double>(evaluations) / static_cast<double>(state.iterations());
 }
 
+// The same visit with the smoother's default validity guard (hcsStepGuard.h): every trial that
+// passes Armijo is checked by the proved quality of the cells around the node. The counter
+// "guard_checks_per_visit" is how many.
+void VisitVolumeNodeGuarded(benchmark::State& state, bool tetrahedra)
+{
+  VisitSetup setup(tetrahedra);
+  hcs::NewtonOptions options;
+  options.StepTolerance = 1e-4;
+  double* p = setup.Mesh.Points.data() + 3 * setup.Node;
+  for (int k = 0; k < 20; ++k)
+  {
+    const hcs::NodeSolveResult r =
+      hcs::SolveVolumeNode(*setup.Objective, setup.Node, p, 1.0 / 6, options);
+    std::copy(r.Position, r.Position + 3, p);
+  }
+  hcs::ThreadArena arena(1);
+  hcs::CellStates cells;
+  hcs::EvaluateMeshState(setup.Mesh, setup.Topology, *setup.Objective, false, arena, &cells);
+  const hcs::GuardRules rules;
+  const double start[3] = { p[0] + 0.05 / 6, p[1] - 0.03 / 6, p[2] + 0.02 / 6 };
+  long long evaluations = 0;
+  long long checks = 0;
+  for (auto _ : state)
+  {
+    const hcs::StepGuard guard(*setup.Objective, setup.Topology, cells, rules, setup.Node);
+    const hcs::NodeSolveResult r =
+      hcs::SolveVolumeNode(*setup.Objective, setup.Node, start, 1.0 / 6, options, &guard);
+    evaluations += r.Statistics.Evaluations;
+    checks += r.Statistics.Iterations + guard.Rejections();
+    benchmark::DoNotOptimize(r.Position);
+  }
+  const auto iterations = static_cast<double>(state.iterations());
+  state.counters["terms"] = setup.Terms();
+  state.counters["evaluations_per_visit"] = static_cast<double>(evaluations) / iterations;
+  state.counters["guard_checks_per_visit"] = static_cast<double>(checks) / iterations;
+}
+
 } // namespace
 
 BENCHMARK_CAPTURE(StencilBuild, Tetrahedra, true);
@@ -227,6 +268,8 @@ BENCHMARK_CAPTURE(LocalObjectiveDerivatives, Tetrahedra, true);
 BENCHMARK_CAPTURE(LocalObjectiveDerivatives, Hexahedra, false);
 BENCHMARK_CAPTURE(VisitVolumeNode, Tetrahedra, true);
 BENCHMARK_CAPTURE(VisitVolumeNode, Hexahedra, false);
+BENCHMARK_CAPTURE(VisitVolumeNodeGuarded, Tetrahedra, true);
+BENCHMARK_CAPTURE(VisitVolumeNodeGuarded, Hexahedra, false);
 BENCHMARK_CAPTURE(NodeDerivatives, Tetrahedron, hcs::ElementType::Tetrahedron);
 BENCHMARK_CAPTURE(NodeDerivatives, Hexahedron, hcs::ElementType::Hexahedron);
 BENCHMARK_CAPTURE(NodeDerivatives, Wedge, hcs::ElementType::Wedge);
