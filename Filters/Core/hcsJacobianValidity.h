@@ -104,6 +104,15 @@ public:
   /// Dimension doubles per node, as everywhere in the core).
   void Samples(const double* X, double* samples) const;
 
+  /// The master shape-function gradients at lattice point k (node-major, Dimension doubles per
+  /// node): J = sum_i x_i dN_i^T there. For callers that keep J per point (rank-one updates).
+  const double* SampleGradients(int k) const
+  {
+    return Gradients_.data() + static_cast<std::size_t>(k * Nodes_ * Dimension_);
+  }
+  /// The sign that makes det J of the ideal element positive (Samples() multiply by it).
+  double Orientation() const { return Orientation_; }
+
   /// The certificate of an element with node coordinates X.
   JacobianCertificate Certify(const double* X, const ValidityOptions& options = {}) const;
 

@@ -1,5 +1,6 @@
 #include "hcsLocalObjective.h"
 
+#include "hcsCellCertificateCache.h"
 #include "hcsCellJacobianCache.h"
 #include "hcsDistortion.h"
 #include "hcsReferenceElement.h"
@@ -30,6 +31,8 @@ LocalObjective::LocalObjective(const SmoothingMesh& mesh,
   if (!cache->Empty())
   {
     Cache_ = cache;
+    auto certificates = std::make_shared<CellCertificateCache>(mesh, topology, Dimension_);
+    Certificates_ = certificates->Empty() ? nullptr : certificates;
   }
 }
 

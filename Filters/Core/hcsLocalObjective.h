@@ -20,6 +20,7 @@
 namespace hcs
 {
 
+class CellCertificateCache;
 class CellJacobianCache;
 
 /// Evaluates f_v and its derivatives for any node of a mesh. Holds pointers only: the working
@@ -100,6 +101,9 @@ public:
 
   /// The stored Jacobians of the Lagrange cells (null for a linear mesh).
   const CellJacobianCache* JacobianCache() const { return Cache_.get(); }
+  /// The stored Jacobians at the validity certificate's points (hcsCellCertificateCache.h),
+  /// for the step guard; null for a linear mesh.
+  const CellCertificateCache* CertificateCache() const { return Certificates_.get(); }
 
   const SmoothingMesh& Mesh() const { return *Mesh_; }
   const SmoothingTopology& Topology() const { return *Topology_; }
@@ -119,6 +123,7 @@ private:
   /// S at the quadrature points of the Lagrange cells (null for a linear mesh): a visit then
   /// costs the cells' quadrature points, not points times nodes (hcsCellJacobianCache.h).
   std::shared_ptr<const CellJacobianCache> Cache_;
+  std::shared_ptr<const CellCertificateCache> Certificates_;
 };
 
 } // namespace hcs

@@ -21,6 +21,7 @@
 // visits, so a visit starts without evaluating anything.
 #pragma once
 
+#include "hcsJacobianValidity.h"
 #include "hcsLocalObjective.h"
 #include "hcsMeshState.h"
 
@@ -59,9 +60,13 @@ public:
   int Rejections() const { return Rejections_; }
 
 private:
-  // Evaluates the cells at x into LastValid_/LastQuality_. With `enforce`: false as soon as a
-  // rule fails (the buffers are then incomplete).
+  // Evaluates the cells at x into LastValid_/LastQuality_. With `enforce` (a trial, certified
+  // with a small subdivision budget): false as soon as a rule fails (the buffers are then
+  // incomplete).
   bool Evaluate(const double x[3], bool enforce) const;
+  // Proves the k-th cell around the node with the node at y (element coordinates) into the
+  // buffers; true when proved valid.
+  bool Prove(int k, const double* y, const ValidityOptions& options) const;
 
   const LocalObjective& Objective_;
   const SmoothingTopology& Topology_;
@@ -69,6 +74,7 @@ private:
   GuardRules Rules_;
   long long First_; ///< the node's cells: Topology_.NodeCells[First_, First_ + Count_)
   int Count_;
+  long long Node_;
   int InvalidBefore_ = 0;
   mutable int Rejections_ = 0;
   // The last admitted position and the states there.
@@ -76,6 +82,7 @@ private:
   mutable double Last_[3] = { 0, 0, 0 };
   mutable std::vector<unsigned char> LastValid_;
   mutable std::vector<double> LastQuality_;
+  mutable std::vector<unsigned char> LastUndecided_; ///< undecided within the trial budget
 };
 
 } // namespace hcs

@@ -8,7 +8,12 @@
 //   with every curve and surface node on its entity (closed forms), the nodes along each
 //   element edge on a curve kept in order, CAD vertices fixed, the same result for 1 and 2
 //   threads;
-// - distorted but valid elevated meshes stay valid and improve their minimum and mean.
+// - distorted but valid elevated meshes stay valid and improve their minimum and mean;
+// - at order 4, where the step guard certifies trials from stored Jacobians with a small
+//   subdivision budget (hcsCellCertificateCache.h, hcsStepGuard.cxx): a valid distorted mesh
+//   stays valid (checked from scratch with the full certificate after every sweep) with its
+//   minimum never below the input's, a tangled one never gains an inverted cell, and the
+//   results do not depend on the thread count.
 #include "hcsHighOrderTestModels.h"
 
 #include "hcsDegreeElevation.h"
@@ -26,6 +31,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -373,6 +379,69 @@ TEST(HierarchicalSmootherLagrange, DistortedValidElevatedMeshesStayValidAndImpro
   RandomizeCylinder(mesh, cylinder, 2 * M_PI / 24, 1.0 / 4, 0.12, 9u);
   std::printf("distorted hollow cylinder p = 2:\n");
   SmoothAndCheck(mesh, cylinder, 2, 2 * M_PI, false);
+}
+
+// Smooths sweep by sweep (one sweep per run, the output of one the input of the next) and
+// checks the guard's promise from scratch after each: the number of cells not proved valid
+// never grows, and a valid mesh keeps its minimum.
+std::vector<hcs::MeshQuality> SweepBySweep(hcs::SmoothingMesh& mesh,
+  const AnalyticModel& model,
+  int threads,
+  int sweeps)
+{
+  std::vector<hcs::MeshQuality> qualities{ hcs::EvaluateMeshQuality(View(mesh)) };
+  hcs::SmootherOptions options;
+  options.Threads = threads;
+  options.MaximumSweeps = 1;
+  const hcs::HierarchicalSmoother smoother(&model, options);
+  for (int sweep = 0; sweep < sweeps; ++sweep)
+  {
+    smoother.Run(mesh);
+    qualities.push_back(hcs::EvaluateMeshQuality(View(mesh)));
+    const hcs::MeshQuality& before = qualities[qualities.size() - 2];
+    const hcs::MeshQuality& after = qualities.back();
+    EXPECT_LE(after.Overall.Inverted, before.Overall.Inverted) << "sweep " << sweep;
+    if (before.Overall.Inverted == 0)
+    {
+      EXPECT_GE(after.Overall.Minimum, before.Overall.Minimum) << "sweep " << sweep;
+    }
+  }
+  return qualities;
+}
+
+TEST(HierarchicalSmootherLagrange, OrderFourGuardKeepsItsPromiseWithStoredCertificates)
+{
+  const AnalyticModel cube = CubeModel();
+  const int n = 2, p = 4;
+  for (const double amplitude : { 0.05, 0.12 })
+  {
+    SCOPED_TRACE("amplitude " + std::to_string(amplitude));
+    hcs::SmoothingMesh input = Elevated(hcs_test::MakeCubeMesh(n, false), cube, p);
+    RandomizeCube(input, cube, 1.0 / (n * p), amplitude, 17u);
+    hcs::SmoothingMesh one = input, two = input;
+    const std::vector<hcs::MeshQuality> q = SweepBySweep(one, cube, 1, 3);
+    SweepBySweep(two, cube, 2, 3);
+    std::printf("cube hexahedra p = 4, amplitude %.2f: inverted %lld -> %lld, min %.3f -> %.3f, "
+                "mean %.3f -> %.3f\n",
+      amplitude,
+      q.front().Overall.Inverted,
+      q.back().Overall.Inverted,
+      q.front().Overall.Minimum,
+      q.back().Overall.Minimum,
+      q.front().Overall.Mean,
+      q.back().Overall.Mean);
+    if (amplitude < 0.1)
+    {
+      EXPECT_EQ(q.front().Overall.Inverted, 0) << "the distorted mesh must be valid";
+      EXPECT_GT(q.back().Overall.Mean, q.front().Overall.Mean);
+    }
+    else
+    {
+      EXPECT_GT(q.front().Overall.Inverted, 0) << "the randomised mesh must be tangled";
+      EXPECT_LT(q.back().Overall.Inverted, q.front().Overall.Inverted);
+    }
+    EXPECT_TRUE(one.Points == two.Points) << "the result depends on the thread count";
+  }
 }
 
 } // namespace
