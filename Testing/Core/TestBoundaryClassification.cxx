@@ -28,6 +28,19 @@ long long NodeOfDimension(const hcs::SmoothingMesh& mesh, int from, long long st
   return -1;
 }
 
+/// Marks boundary node `node` interior and returns the check's message, which must name it as
+/// the only such node.
+std::string MarkInteriorAndCheck(hcs::SmoothingMesh& mesh, long long node)
+{
+  mesh.NodeDimension[static_cast<std::size_t>(node)] = 3;
+  const std::string message = hcs::CheckBoundaryClassification(mesh);
+  EXPECT_NE(
+    message.find("node " + std::to_string(node) + " is classified as interior"), std::string::npos)
+    << message;
+  EXPECT_NE(message.find("(1 such node)"), std::string::npos) << message;
+  return message;
+}
+
 TEST(BoundaryClassification, ClassifiedMeshesPass)
 {
   EXPECT_EQ(hcs::CheckBoundaryClassification(hcs_test::MakeCubeMesh(3)), "");
@@ -42,12 +55,7 @@ TEST(BoundaryClassification, SurfaceNodeMarkedInteriorIsNamed)
     hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(3, tetrahedra);
     const long long node = NodeOfDimension(mesh, 2);
     ASSERT_GE(node, 0);
-    mesh.NodeDimension[static_cast<std::size_t>(node)] = 3;
-    const std::string message = hcs::CheckBoundaryClassification(mesh);
-    EXPECT_NE(message.find("node " + std::to_string(node) + " is classified as interior"),
-      std::string::npos)
-      << message;
-    EXPECT_NE(message.find("(1 such node)"), std::string::npos) << message;
+    const std::string message = MarkInteriorAndCheck(mesh, node);
     // The smoother refuses the mesh with that message, before any sweep.
     const hcs_test::AnalyticModel model = hcs_test::MakeUnitCubeModel();
     const hcs::SmootherResult result = hcs::HierarchicalSmoother(&model, {}).Run(mesh);
@@ -99,12 +107,7 @@ TEST(BoundaryClassification, LagrangeEdgeAndFaceNodesMarkedInteriorAreNamed)
         hcs::SmoothingMesh mesh = elevated.Mesh;
         const long long node = NodeOfDimension(mesh, dimension, linear.NumberOfNodes());
         ASSERT_GE(node, 0);
-        mesh.NodeDimension[static_cast<std::size_t>(node)] = 3;
-        const std::string message = hcs::CheckBoundaryClassification(mesh);
-        EXPECT_NE(message.find("node " + std::to_string(node) + " is classified as interior"),
-          std::string::npos)
-          << message;
-        EXPECT_NE(message.find("(1 such node)"), std::string::npos) << message;
+        MarkInteriorAndCheck(mesh, node);
       }
     }
   }
