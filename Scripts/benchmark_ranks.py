@@ -43,6 +43,7 @@ PLUGIN = os.path.join(ROOT, "build", "lib", "paraview-plugins", "HierarchicalCAD
                       "HierarchicalCADSmoother.so")
 PYTHONPATH = os.path.join(ROOT, "build", "lib", "python3", "dist-packages")
 RANK_SCRIPT = os.path.join(ROOT, "Scripts", "benchmark_ranks_pvbatch.py")
+YIELD = False  # --yield
 
 
 def ensure_pieces():
@@ -87,11 +88,14 @@ def pvbatch(ranks, sweeps, out_dir):
     # pvpython's MPI singleton variables would make mpiexec's ranks think they are alone.
     for key in [k for k in env if k.startswith(("OMPI_", "PMIX_"))]:
         del env[key]
-    # A rank waiting for its neighbour yields the core (OpenMPI does so by itself only when it
-    # knows the cores are oversubscribed; on a shared machine they are, without its knowing).
-    command = ["mpiexec", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none",
-               "--mca", "mpi_yield_when_idle", "1", "-np", str(ranks),
-               "pvbatch", "--symmetric", "--force-offscreen-rendering", RANK_SCRIPT]
+    # By default a rank waiting for its neighbour polls: on cores of its own that is the fastest
+    # exchange. --yield makes it give the core away while it waits (for a machine shared with
+    # other work: the time slice it then waits for costs milliseconds a message, seconds over
+    # the colouring's many rounds, but the other work no longer eats into the polling rank).
+    yield_option = ["--mca", "mpi_yield_when_idle", "1"] if YIELD else []
+    command = (["mpiexec", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none"] +
+               yield_option + ["-np", str(ranks), "pvbatch", "--symmetric",
+                               "--force-offscreen-rendering", RANK_SCRIPT])
     subprocess.run(command, check=True, env=env, stdout=subprocess.DEVNULL)
     per_rank = [json.load(open("%s-rank%d.json" % (tag, r))) for r in range(ranks)]
     rows = per_rank[0]["history"]
@@ -100,6 +104,7 @@ def pvbatch(ranks, sweeps, out_dir):
             "smoothing": rows[-1]["Seconds"], "setup": rows[0]["Seconds"],
             "sweeps": len(rows) - 1, "peak": [r["peak_mib"] for r in per_rank],
             "baseline": [r["baseline_mib"] for r in per_rank],
+            "anon": [r["anon_peak_mib"] for r in per_rank],
             "cpu": [r["cpu_seconds"] for r in per_rank],
             "history": rows, "colours": per_rank[0]["colours"], "per_rank": per_rank,
             "points": tag}
@@ -213,10 +218,10 @@ def repeat(args):
     for run in (r1, r2):
         print(run["name"] + ":")
         print_ranks(run)
-    # The cores this session got: CPU seconds over wall seconds. With the machine shared, a
-    # session's processes share one scheduler group (autogroup): when it gets one core or less,
-    # no run of it can be faster by running more processes or threads.
-    print("\ncores this session got (CPU s / wall s): %s" % ", ".join(
+    # The cores the runs got: CPU seconds over wall seconds. Other work on the machine takes its
+    # share unless it runs at a lower priority (and, with the kernel's autogroup on, priorities
+    # count only within a session: every session gets its share of the cores).
+    print("\ncores the runs got (CPU s / wall s): %s" % ", ".join(
         "%s %.2f" % (run["name"], sum(run["cpu"]) / run["wall"]) for run in runs))
     ratios = {"threads": sweep_seconds(t1) / sweep_seconds(t2),
               "ranks_cpu": r1["cpu"][0] / max(r2["cpu"]),
@@ -224,14 +229,18 @@ def repeat(args):
               "ranks_request": r1["wall"] / r2["wall"],
               "memory": max(r2["peak"]) / r1["peak"][0],
               "above": max(p - b for p, b in zip(r2["peak"], r2["baseline"])) /
-              (r1["peak"][0] - r1["baseline"][0])}
+              (r1["peak"][0] - r1["baseline"][0]),
+              "anon": max(r2["anon"]) / r1["anon"][0]}
     print("\nspeed-up per sweep: 2 threads / 1 thread %.2f, 2 ranks / 1 rank %.2f (target >= 1.7);"
           " whole request, 2 ranks / 1 rank %.2f; CPU s of the request, 1 rank / busiest of 2 "
           "ranks %.2f (the wall-time speed-up on 2 idle cores, at most)"
           % (ratios["threads"], ratios["ranks"], ratios["ranks_request"], ratios["ranks_cpu"]))
     print("peak memory per rank, 2 ranks / 1 rank: %.2f (target <= 0.6); pvbatch's own memory "
-          "before reading: %.0f MiB per process; above it, 2 ranks / 1 rank: %.2f"
-          % (ratios["memory"], r1["baseline"][0], ratios["above"]))
+          "before reading: %.0f MiB per process; above it, 2 ranks / 1 rank: %.2f; peak of the "
+          "anonymous memory (%s MiB on 2 ranks, %.0f on 1; the rest is mostly the libraries' "
+          "pages), 2 ranks / 1 rank: %.2f"
+          % (ratios["memory"], r1["baseline"][0], ratios["above"],
+             "/".join("%.0f" % a for a in r2["anon"]), r1["anon"][0], ratios["anon"]))
     print("2-rank points bit-identical to hcsmooth (1 thread): %s" % identical_to(t1["output"], r2))
     return runs, ratios
 
@@ -241,7 +250,11 @@ def main():
     ap.add_argument("--max-sweeps", type=int, default=100)
     ap.add_argument("--repeats", type=int, default=1, help="rounds of the four runs")
     ap.add_argument("--keep", default=None, help="keep the outputs in DIR")
+    ap.add_argument("--yield", dest="yield_", action="store_true",
+                    help="waiting ranks yield their core (mpi_yield_when_idle 1)")
     args = ap.parse_args()
+    global YIELD
+    YIELD = args.yield_
     benchmark.OUT = args.keep or tempfile.mkdtemp(prefix="hcs-ranks-")
     os.makedirs(benchmark.OUT, exist_ok=True)
     benchmark.ensure_generated(["propeller-1m"])
@@ -253,11 +266,11 @@ def main():
     if args.repeats > 1:
         print("\nratios per repeat (speed-up of 2 threads, of 2 ranks per sweep, of 2 ranks per "
               "request, CPU 1 rank / busiest of 2; memory per rank 2 ranks / 1 rank: peak, above "
-              "pvbatch's own):")
+              "pvbatch's own, anonymous):")
         for r, (_, ratios) in enumerate(rounds):
-            print("  repeat %d: %.2f %.2f %.2f %.2f %.2f %.2f" % (
+            print("  repeat %d: %.2f %.2f %.2f %.2f %.2f %.2f %.2f" % (
                 r + 1, ratios["threads"], ratios["ranks"], ratios["ranks_request"],
-                ratios["ranks_cpu"], ratios["memory"], ratios["above"]))
+                ratios["ranks_cpu"], ratios["memory"], ratios["above"], ratios["anon"]))
     runs = rounds[-1][0]
     scaling_model(runs[2], runs[3], sum(r["cells"] for r in runs[3]["per_rank"]))
     if not args.keep:
