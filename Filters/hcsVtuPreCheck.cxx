@@ -1,8 +1,8 @@
 #include "hcsVtuPreCheck.h"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <vector>
@@ -12,13 +12,107 @@ namespace hcs
 
 namespace
 {
-/// The value of attribute `name` in the text of one tag, or "" (and `found` false).
+// Why no std::regex here: libstdc++'s matcher recurses once per character of a match, so a
+// corrupt file with a tag megabytes long could overflow the stack in the very check meant to
+// stop it, and its std::function internals raise -Wmaybe-uninitialized under the sanitizers.
+// The grammar checked is small enough to scan by hand.
+
+bool IsBlank(char c)
+{
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+
+bool IsWordCharacter(char c)
+{
+  return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
+}
+
+/// The value of attribute `name` (blank before it, `name = "value"`) in the text of one tag,
+/// or "" (and `found` false).
 std::string Attribute(const std::string& tag, const std::string& name, bool& found)
 {
-  const std::regex pattern("\\s" + name + "\\s*=\\s*\"([^\"]*)\"");
-  std::smatch match;
-  found = std::regex_search(tag, match, pattern);
-  return found ? match[1].str() : std::string();
+  found = false;
+  for (std::size_t at = tag.find(name, 1); at != std::string::npos; at = tag.find(name, at + 1))
+  {
+    if (!IsBlank(tag[at - 1]))
+    {
+      continue;
+    }
+    std::size_t k = at + name.size();
+    while (k < tag.size() && IsBlank(tag[k]))
+    {
+      ++k;
+    }
+    if (k >= tag.size() || tag[k++] != '=')
+    {
+      continue;
+    }
+    while (k < tag.size() && IsBlank(tag[k]))
+    {
+      ++k;
+    }
+    const std::size_t close = k < tag.size() && tag[k] == '"' ? tag.find('"', k + 1) : tag.npos;
+    if (close != std::string::npos)
+    {
+      found = true;
+      return tag.substr(k + 1, close - k - 1);
+    }
+  }
+  return {};
+}
+
+/// The digits of `text` when it is a plain non-negative integer (blanks around it and a '+'
+/// allowed), otherwise "".
+std::string PlainIntegerDigits(const std::string& text)
+{
+  std::size_t begin = 0;
+  std::size_t end = text.size();
+  while (begin < end && IsBlank(text[begin]))
+  {
+    ++begin;
+  }
+  while (end > begin && IsBlank(text[end - 1]))
+  {
+    --end;
+  }
+  begin += begin < end && text[begin] == '+' ? 1 : 0;
+  const bool digits = begin < end && std::all_of(text.begin() + static_cast<std::ptrdiff_t>(begin),
+                                       text.begin() + static_cast<std::ptrdiff_t>(end),
+                                       [](char c) { return c >= '0' && c <= '9'; });
+  return digits ? text.substr(begin, end - begin) : std::string();
+}
+
+/// One element start tag of the header: `<DataArray ...>`, `<Array ...>` or `<Piece ...>`.
+struct ElementTag
+{
+  std::size_t Position = std::string::npos; // of its '<'; npos: no more
+  std::size_t Length = 0;                   // through its '>'
+  std::string Name;
+};
+
+/// The first such tag at or after `from`.
+ElementTag NextElementTag(const std::string& header, std::size_t from)
+{
+  for (std::size_t at = header.find('<', from); at != std::string::npos;
+       at = header.find('<', at + 1))
+  {
+    for (const char* name : { "DataArray", "Array", "Piece" })
+    {
+      const std::size_t end = at + 1 + std::char_traits<char>::length(name);
+      if (header.compare(at + 1, end - at - 1, name) != 0 ||
+          (end < header.size() && IsWordCharacter(header[end])))
+      {
+        continue;
+      }
+      const std::size_t close = header.find('>', end);
+      if (close == std::string::npos)
+      {
+        return {};
+      }
+      return { at, close + 1 - at, name };
+    }
+  }
+  return {};
 }
 
 int LineOf(const std::string& text, std::size_t offset)
@@ -41,12 +135,12 @@ constexpr long long MaximumComponents = 1 << 16;
 
 bool ComponentCountIsSane(const std::string& text)
 {
-  static const std::regex integer("\\s*\\+?[0-9]{1,9}\\s*");
-  if (!std::regex_match(text, integer))
+  const std::string digits = PlainIntegerDigits(text);
+  if (digits.empty() || digits.size() > 9)
   {
     return false;
   }
-  const long long value = std::stoll(text);
+  const long long value = std::stoll(digits);
   return value >= 1 && value <= MaximumComponents;
 }
 
@@ -86,13 +180,12 @@ double MostValues(const std::string& path)
 /// when it has more digits than any count.
 double Count(const std::string& text)
 {
-  static const std::regex integer("\\s*\\+?([0-9]+)\\s*");
-  std::smatch match;
-  if (!std::regex_match(text, match, integer))
+  const std::string digits = PlainIntegerDigits(text);
+  if (digits.empty())
   {
     return -1;
   }
-  return match[1].length() > 18 ? 1e300 : static_cast<double>(std::stoll(match[1].str()));
+  return digits.size() > 18 ? 1e300 : static_cast<double>(std::stoll(digits));
 }
 
 /// The raw appended data of a file (after the '_' that follows <AppendedData>), where the
@@ -324,25 +417,23 @@ std::string PreCheckVtu(const std::string& path)
   }
   const double values = MostValues(path);
   const AppendedData appended = FindAppendedData(path, header.size(), rootTag);
-  const std::regex element("<(DataArray|Array|Piece)\\b[^>]*>");
   std::size_t pieceEnd = 0; // end of the <Piece> element the search is in, 0 outside
-  for (auto it = std::sregex_iterator(header.begin(), header.end(), element);
-       it != std::sregex_iterator();
-       ++it)
+  for (ElementTag tag = NextElementTag(header, 0); tag.Position != std::string::npos;
+       tag = NextElementTag(header, tag.Position + tag.Length))
   {
-    const auto at = static_cast<std::size_t>(it->position());
+    const std::size_t at = tag.Position;
     const int line = LineOf(header, at);
-    if ((*it)[1].str() == "Piece")
+    if (tag.Name == "Piece")
     {
       pieceEnd = std::min(header.find("</Piece>", at), header.size());
     }
-    const std::size_t textStart = at + static_cast<std::size_t>(it->length());
+    const std::size_t textStart = at + tag.Length;
     const std::string text =
       header.substr(textStart, std::min(header.find('<', textStart), header.size()) - textStart);
+    const std::string tagText = header.substr(at, tag.Length);
     const Problem problem =
-      (*it)[1].str() == "Piece"
-        ? CheckPiece(it->str(), values)
-        : CheckArray(it->str(), (*it)[1].str(), at < pieceEnd, text, values, appended);
+      tag.Name == "Piece" ? CheckPiece(tagText, values)
+                          : CheckArray(tagText, tag.Name, at < pieceEnd, text, values, appended);
     if (!problem.Subject.empty())
     {
       return "has " + problem.Subject + " (line " + std::to_string(line) + "): " + problem.Reason;

@@ -5,7 +5,7 @@ refuses each with exit code 1 and the error message of hcsVtuPreCheck, which nam
 and its line, before VTK's reader sees the file. The CAD file is a valid one: only the mesh is bad.
 The plugin's vtkCheckedXMLUnstructuredGridReader (ParaView's "Checked VTU Reader") refuses each
 too, with the same message, in a process that survives; on a valid file its output is VTK's
-reader's, array for array."""
+reader's, array for array, and a valid file with a tag a megabyte long is read."""
 import os
 import re
 import resource
@@ -23,7 +23,9 @@ READ_CHECKED = ("import sys\n"
                 "window = vtkStringOutputWindow(); vtkOutputWindow.SetInstance(window)\n"
                 "r = vtkCheckedXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1])\n"
                 "ok = r.Update(0, None)\n"
-                "print(('REFUSED ' + window.GetOutput()) if not ok else 'READ', flush=True)\n")
+                "said = window.GetOutput().count('vtkCheckedXMLUnstructuredGridReader.cxx')\n"
+                "print(('REFUSED %d times: ' % said + window.GetOutput()) if not ok else 'READ',\n"
+                "      flush=True)\n")
 READ_WITH_VTK = ("import sys\n"
                  "from vtkmodules.vtkIOXML import vtkXMLUnstructuredGridReader\n"
                  "r = vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.Update()\n")
@@ -63,7 +65,9 @@ for name in files:
         checked = subprocess.run(["/usr/bin/python3", "-c", READ_CHECKED, path],
                                  capture_output=True, text=True, timeout=120,
                                  preexec_fn=limit_memory)
-        if checked.returncode != 0 or "REFUSED" not in checked.stdout or \
+        # Refused once: the information request says why, the data request after it fails
+        # without repeating it.
+        if checked.returncode != 0 or "REFUSED 1 times" not in checked.stdout or \
                 not re.search(r"line [0-9]+", checked.stdout):
             failures += 1
             print("FAILED: %s: checked reader exit %d, %r %r" % (
@@ -116,6 +120,21 @@ for attributes in ("GetPointData", "GetCellData"):
 if not same:
     failures += 1
     print("FAILED: the checked reader's output differs from VTK's on a valid file")
+
+# A valid file with a tag a megabyte long (an attribute VTK ignores): the pre-check scans it
+# without recursing per character (std::regex did, and overflowed the stack: SIGSEGV), and
+# hcsmooth reads the file.
+long_tag = os.path.join(out_dir, "vtu_long_tag.vtu")
+text = open(valid, "rb").read()
+at = text.index(b"<DataArray ") + len(b"<DataArray ")
+open(long_tag, "wb").write(text[:at] + b'Comment="' + b"x" * (1 << 20) + b'" ' + text[at:])
+result = subprocess.run([binary, long_tag, "--cad", cad, "-o",
+                         os.path.join(out_dir, "vtu_long_tag_out.vtu"), "--max-sweeps", "1"],
+                        capture_output=True, text=True, timeout=120)
+if result.returncode != 0:
+    failures += 1
+    print("FAILED: a valid .vtu with a 1 MiB tag: hcsmooth exit %d, stderr %r"
+          % (result.returncode, result.stderr[-300:]))
 
 if failures:
     sys.exit(1)
