@@ -31,6 +31,7 @@ std::string vtkCheckedXMLUnstructuredGridReader::Check() const
 int vtkCheckedXMLUnstructuredGridReader::ReadXMLInformation()
 {
   const std::string problem = this->Check();
+  this->JustReported = problem;
   if (!problem.empty())
   {
     vtkErrorMacro(<< problem);
@@ -45,9 +46,14 @@ int vtkCheckedXMLUnstructuredGridReader::RequestData(vtkInformation* request,
   vtkInformationVector* outputVector)
 {
   const std::string problem = this->Check();
+  const bool reported = !problem.empty() && problem == this->JustReported;
+  this->JustReported.clear(); // a later data request alone says it again
   if (!problem.empty())
   {
-    vtkErrorMacro(<< problem);
+    if (!reported)
+    {
+      vtkErrorMacro(<< problem);
+    }
     return 0;
   }
   return this->Superclass::RequestData(request, inputVector, outputVector);

@@ -39,6 +39,10 @@ protected:
   std::string Check() const;
 
 private:
+  /// The refusal the information request just reported: the data request that follows it
+  /// fails without saying it a second time (ParaView's output window showed it twice).
+  std::string JustReported;
+
   vtkCheckedXMLUnstructuredGridReader(const vtkCheckedXMLUnstructuredGridReader&) = delete;
   void operator=(const vtkCheckedXMLUnstructuredGridReader&) = delete;
 };

@@ -1,5 +1,5 @@
 """pvpython: the plugin's Checked VTU Reader refuses every input of Testing/Data/vtu_crashers
-with an error (the session goes on to the next one, where ParaView's own XML Unstructured Grid
+with one error message (the session goes on to the next one, where ParaView's own XML Unstructured Grid
 Reader would crash or hang on each, see py_vtu_crashers.py), and reads a valid .vtu as ParaView's
 reader does."""
 import os
@@ -26,11 +26,14 @@ def on_error(caller, event, message):
 names = sorted(f for f in os.listdir(crashers) if f.endswith(".vtu"))
 for name in names:
     messages.clear()
-    reader = simple.CheckedVTUReader(FileName=os.path.join(crashers, name))
+    # The observer first, then the file: its information and data requests are both heard.
+    reader = simple.CheckedVTUReader()
     reader.GetClientSideObject().AddObserver("ErrorEvent", on_error)
+    reader.FileName = os.path.join(crashers, name)
     reader.UpdatePipeline()
     output = servermanager.Fetch(reader)
-    refused = any("line " in m for m in messages) and \
+    # Said once: the data request after the refused information request does not repeat it.
+    refused = sum("line " in m for m in messages) == 1 and \
         (output is None or output.GetNumberOfCells() == 0)
     print(("refused: " if refused else "FAILED: not refused: ") + name, messages[:1])
     if not refused:
