@@ -6,7 +6,7 @@
 //
 // All checks share one run of each smoothing: CTest runs every test case in its own process, so
 // they are one test case.
-#include "hcsSmootherTestUtilities.h"
+#include "hcsPaperExampleChecks.h"
 
 #include <gtest/gtest.h>
 
@@ -52,25 +52,11 @@ TEST(SmootherGear, RandomizedMeshUntangledOnTheCADModel)
   PrintTableRow("randomized", randomizedQuality);
   PrintTableRow("original, fixed boundary", fixedQuality, fixed.Seconds);
   PrintTableRow("randomized, hierarchical", hierarchicalQuality, hierarchical.Seconds);
-  std::printf("fixed: %lld sweeps (%s); hierarchical: %lld sweeps (%s)\n",
-    FieldInteger(fixed.Grid, "SmootherSweeps"),
-    FieldString(fixed.Grid, "SmootherMessage").c_str(),
-    FieldInteger(hierarchical.Grid, "SmootherSweeps"),
-    FieldString(hierarchical.Grid, "SmootherMessage").c_str());
+  PrintSweeps(fixed, hierarchical);
   ASSERT_TRUE(fixed.Ok) << fixed.LastError;
   ASSERT_TRUE(hierarchical.Ok) << hierarchical.LastError;
 
-  {
-    SCOPED_TRACE("output contract");
-    for (const std::string& violation : OutputContractViolations(original, fixed))
-    {
-      ADD_FAILURE() << "fixed: " << violation;
-    }
-    for (const std::string& violation : OutputContractViolations(randomized, hierarchical))
-    {
-      ADD_FAILURE() << "hierarchical: " << violation;
-    }
-  }
+  ExpectOutputContracts(original, fixed, randomized, hierarchical);
 
   {
     SCOPED_TRACE("quality: Table 1");
@@ -82,17 +68,8 @@ TEST(SmootherGear, RandomizedMeshUntangledOnTheCADModel)
     EXPECT_GE(hierarchicalQuality.Mean, fixedQuality.Mean);
   }
 
-  {
-    SCOPED_TRACE("nodes on the CAD model");
-    for (const std::string& violation :
-      CADPlacementViolations(reference, hierarchical.Grid, tolerance, true))
-    {
-      ADD_FAILURE() << violation;
-    }
-    EXPECT_EQ(CountMovedVertexNodes(randomized, hierarchical.Grid), 0);
-    EXPECT_EQ(CountMovedVertexNodes(original, fixed.Grid), 0);
-    EXPECT_TRUE(GridSnapshot(randomized) == randomizedBefore) << "the filter modified its input";
-  }
+  ExpectNodesOnTheModel(
+    reference, tolerance, true, original, fixed, randomized, hierarchical, randomizedBefore);
 
   {
     SCOPED_TRACE("history");

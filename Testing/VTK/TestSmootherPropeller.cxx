@@ -6,7 +6,7 @@
 //
 // Both smoothings are run once and shared by all checks, hence one test case; the wall times
 // are printed because this is the largest mesh of the suite.
-#include "hcsSmootherTestUtilities.h"
+#include "hcsPaperExampleChecks.h"
 
 #include <gtest/gtest.h>
 
@@ -35,25 +35,11 @@ TEST(SmootherPropeller, HierarchicalBeatsFixedBoundary)
   PrintTableRow("input", inputQuality);
   PrintTableRow("fixed boundary (paper: initial)", fixedQuality, fixed.Seconds);
   PrintTableRow("hierarchical (paper: smoothed)", hierarchicalQuality, hierarchical.Seconds);
-  std::printf("fixed: %lld sweeps (%s); hierarchical: %lld sweeps (%s)\n",
-    FieldInteger(fixed.Grid, "SmootherSweeps"),
-    FieldString(fixed.Grid, "SmootherMessage").c_str(),
-    FieldInteger(hierarchical.Grid, "SmootherSweeps"),
-    FieldString(hierarchical.Grid, "SmootherMessage").c_str());
+  PrintSweeps(fixed, hierarchical);
   ASSERT_TRUE(fixed.Ok) << fixed.LastError;
   ASSERT_TRUE(hierarchical.Ok) << hierarchical.LastError;
 
-  {
-    SCOPED_TRACE("output contract");
-    for (const std::string& violation : OutputContractViolations(input, fixed))
-    {
-      ADD_FAILURE() << "fixed: " << violation;
-    }
-    for (const std::string& violation : OutputContractViolations(input, hierarchical))
-    {
-      ADD_FAILURE() << "hierarchical: " << violation;
-    }
-  }
+  ExpectOutputContracts(input, fixed, input, hierarchical);
 
   {
     SCOPED_TRACE("quality: Table 1");
@@ -66,17 +52,7 @@ TEST(SmootherPropeller, HierarchicalBeatsFixedBoundary)
     EXPECT_GT(hierarchicalQuality.Mean, fixedQuality.Mean);
   }
 
-  {
-    SCOPED_TRACE("nodes on the CAD model");
-    for (const std::string& violation :
-      CADPlacementViolations(reference, hierarchical.Grid, tolerance, true))
-    {
-      ADD_FAILURE() << violation;
-    }
-    EXPECT_EQ(CountMovedVertexNodes(input, hierarchical.Grid), 0);
-    EXPECT_EQ(CountMovedVertexNodes(input, fixed.Grid), 0);
-    EXPECT_TRUE(GridSnapshot(input) == inputBefore) << "the filter modified its input";
-  }
+  ExpectNodesOnTheModel(reference, tolerance, true, input, fixed, input, hierarchical, inputBefore);
 }
 
 } // namespace

@@ -2,7 +2,7 @@
 // them inverted. The hierarchical smoother must give a valid mesh with a higher minimum and mean
 // quality and a lower deviation than the input, every curve/surface node on its entity
 // (OpenCASCADE reference), and CAD vertices untouched.
-#include "hcsSmootherTestUtilities.h"
+#include "hcsPaperExampleChecks.h"
 
 #include <gtest/gtest.h>
 
@@ -34,10 +34,7 @@ TEST(SmootherToyBlock, LinearHexMeshUntangledOnItsCurvedFaces)
   PrintTableRow("fixed boundary", fixedQuality, fixed.Seconds);
   PrintTableRow("hierarchical", hierarchicalQuality, hierarchical.Seconds);
 
-  for (const std::string& violation : OutputContractViolations(input, hierarchical))
-  {
-    ADD_FAILURE() << "hierarchical: " << violation;
-  }
+  ExpectOutputContracts(input, fixed, input, hierarchical);
   ASSERT_TRUE(inputQuality.Valid && hierarchicalQuality.Valid && fixedQuality.Valid);
   EXPECT_EQ(inputQuality.Count, 104);
   EXPECT_EQ(CountInvertedByCornerJacobians(input), 12);
@@ -49,13 +46,8 @@ TEST(SmootherToyBlock, LinearHexMeshUntangledOnItsCurvedFaces)
   EXPECT_GT(hierarchicalQuality.Minimum, fixedQuality.Minimum);
   EXPECT_GT(hierarchicalQuality.Mean, fixedQuality.Mean);
 
-  for (const std::string& violation :
-    CADPlacementViolations(reference, hierarchical.Grid, tolerance, false))
-  {
-    ADD_FAILURE() << violation;
-  }
-  EXPECT_EQ(CountMovedVertexNodes(input, hierarchical.Grid), 0);
-  EXPECT_TRUE(GridSnapshot(input) == inputBefore) << "the filter modified its input";
+  ExpectNodesOnTheModel(
+    reference, tolerance, false, input, fixed, input, hierarchical, inputBefore);
 }
 } // namespace
 
