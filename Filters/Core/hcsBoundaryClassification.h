@@ -16,16 +16,21 @@
 #include "hcsMeshPiece.h"
 #include "hcsSmoothingMesh.h"
 
+#include <cstddef>
 #include <string>
 
 namespace hcs
 {
 
 /// Empty when every unfrozen node on a boundary face (volume mesh) or boundary edge (planar
-/// mesh) has a dimension below the mesh's; otherwise one line naming the first such node, one
-/// of its boundary faces' cell and how many nodes are affected. The mesh must pass
-/// ValidateSmoothingMesh. Cost: one sort of the cells' faces.
+/// mesh) has a dimension below the mesh's; otherwise one line naming the first such node, the
+/// smallest cell with a boundary face (or edge) through it and how many nodes are affected. The
+/// mesh must pass ValidateSmoothingMesh. Cost: the cells' faces sorted in passes, each pass the
+/// faces whose smallest corner lies in one range of nodes, at most facesPerPass faces (24 bytes
+/// each; 0: 2^21 faces, 48 MiB, or 3/4 of a face per cell if more, at most about eight passes) or
+/// the faces of one node; the result does not depend on the passes.
 std::string CheckBoundaryClassification(const SmoothingMesh& mesh,
-  const MeshPiece* piece = nullptr);
+  const MeshPiece* piece = nullptr,
+  std::size_t facesPerPass = 0);
 
 } // namespace hcs

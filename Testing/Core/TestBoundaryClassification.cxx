@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 namespace
 {
@@ -124,6 +125,56 @@ TEST(BoundaryClassification, PlanarMeshBoundaryNodeMarkedInteriorIsNamed)
     message.find("node " + std::to_string(node) + " is classified as interior"), std::string::npos)
     << message;
   EXPECT_NE(message.find("an edge of cell"), std::string::npos) << message;
+}
+
+// The check pairs faces in passes over ranges of their smallest corner (to bound its memory):
+// the message is the same for any pass size, down to the faces of one node per pass, on linear
+// and on Lagrange cells (whose edge and face nodes come from the face's cell and local face).
+TEST(BoundaryClassification, PassesDoNotChangeTheResult)
+{
+  const hcs_test::AnalyticModel model = hcs_highorder_test::CubeModel();
+  for (bool tetrahedra : { false, true })
+  {
+    for (int order : { 1, 2 })
+    {
+      SCOPED_TRACE(
+        std::string(tetrahedra ? "tetrahedra" : "hexahedra") + " order " + std::to_string(order));
+      hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(4, tetrahedra);
+      if (order > 1)
+      {
+        hcs::DegreeElevationOptions options;
+        options.Order = order;
+        hcs::DegreeElevationResult elevated = hcs::ElevateDegree(mesh, model, options);
+        ASSERT_TRUE(elevated.Message.empty()) << elevated.Message;
+        mesh = std::move(elevated.Mesh);
+      }
+      EXPECT_EQ(hcs::CheckBoundaryClassification(mesh, nullptr, 1), "");
+      // Every boundary node (every node the mesh classifies below dimension 3, with Lagrange
+      // cells their edge and face nodes too) marked interior: all of them must be counted, the
+      // smallest named, whatever the passes; a pass that loses faces loses nodes.
+      long long boundary = 0;
+      long long first = -1;
+      for (long long n = 0; n < mesh.NumberOfNodes(); ++n)
+      {
+        int& dimension = mesh.NodeDimension[static_cast<std::size_t>(n)];
+        if (dimension < 3)
+        {
+          dimension = 3;
+          first = first < 0 ? n : first;
+          ++boundary;
+        }
+      }
+      const std::string whole = hcs::CheckBoundaryClassification(mesh, nullptr, 1u << 30);
+      EXPECT_NE(whole.find("node " + std::to_string(first) + " is"), std::string::npos) << whole;
+      EXPECT_NE(whole.find("(" + std::to_string(boundary) + " such nodes)"), std::string::npos)
+        << whole;
+      for (std::size_t perPass :
+        { std::size_t(1), std::size_t(7), std::size_t(100), std::size_t(0) })
+      {
+        EXPECT_EQ(hcs::CheckBoundaryClassification(mesh, nullptr, perPass), whole) << perPass;
+      }
+    }
+  }
 }
 
 } // namespace
