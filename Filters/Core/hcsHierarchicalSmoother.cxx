@@ -724,6 +724,10 @@ bool SmootherRun::IsActive(long long n) const
 // Node n moved: every node sharing a cell with it (and n) has a new local objective.
 void SmootherRun::MarkNeighbourhood(long long n)
 {
+  if (!(Options_.ActiveSetFraction > 0.0))
+  {
+    return; // every sweep visits every node: nothing reads the marks (shared writes, 1 %)
+  }
   const auto i = static_cast<std::size_t>(n);
   for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
   {
