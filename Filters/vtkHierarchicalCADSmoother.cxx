@@ -153,6 +153,13 @@ int vtkHierarchicalCADSmoother::RequestData(vtkInformation*,
   {
     return 0;
   }
+  // The output keeps the input's cells: the smoothed mesh's copy of them (40 MB on a 1M-tet
+  // mesh) and the cell ids go before the quality filter builds its arrays, the run's peak; the
+  // mesh keeps its nodes only.
+  std::vector<long long>().swap(work.Mesh.CellConnectivity);
+  std::vector<long long>().swap(work.Mesh.CellOffsets);
+  std::vector<hcs::ElementType>().swap(work.Mesh.CellTypes);
+  std::vector<vtkIdType>().swap(work.CellIds);
   WriteOutput(work, output);
   // The history is global: rank 0 shows it, the others give its columns without rows (so that
   // ParaView, which appends the ranks' tables, shows it once).
