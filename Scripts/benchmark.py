@@ -126,6 +126,15 @@ def smooth(name, threads, extra=(), tag="", binary=None):
             "inverted": int(h[-1]["InvertedCount"]), "output": out, "history": h}
 
 
+STAGES = ["CurveSeconds", "SurfaceSeconds", "VolumeSeconds", "EvaluationSeconds"]
+
+
+def stage_seconds(result, key):
+    """Wall seconds of one stage summed over the sweeps of a run (nan when it took none)."""
+    total = sum(r.get(key, 0.0) for r in result["history"][1:])
+    return total if total > 0 else float("nan")
+
+
 def quality_of(vtu, cad):
     """(minimum, mean, inverted) of a mesh by `hcsmooth --dry-run` (the project's measure)."""
     text = subprocess.run([HCSMOOTH, vtu, "--cad", cad, "--dry-run"], check=True,
@@ -174,8 +183,7 @@ def reference_vtu(name, reference, cad):
     if reference.endswith(".vtu"):
         return os.path.join(DATA, reference)
     out = os.path.join(OUT, name + "-reference.vtu")
-    subprocess.run([HCSMOOTH, os.path.join(DATA, reference), "--cad", cad, "-o", out,
-                    "--max-sweeps", "0", "-q"], check=True, stderr=subprocess.DEVNULL)
+    write_unsmoothed(os.path.join(DATA, reference), cad, out)
     return out
 
 
@@ -184,9 +192,18 @@ def input_vtu(name):
     if mesh.endswith(".vtu"):
         return os.path.join(DATA, mesh)
     out = os.path.join(OUT, name + "-input.vtu")
-    subprocess.run([HCSMOOTH, os.path.join(DATA, mesh), "--cad", os.path.join(DATA, cad), "-o",
-                    out, "--max-sweeps", "0", "-q"], check=True, stderr=subprocess.DEVNULL)
+    write_unsmoothed(os.path.join(DATA, mesh), os.path.join(DATA, cad), out)
     return out
+
+
+def write_unsmoothed(mesh, cad, out):
+    """The mesh with its classification arrays as a .vtu: hcsmooth with no sweep. Exit status 3
+    (written, inverted cells remain) is what a tangled input gives."""
+    result = subprocess.run([HCSMOOTH, mesh, "--cad", cad, "-o", out, "--max-sweeps", "0", "-q"],
+                            stderr=subprocess.PIPE, text=True)
+    if result.returncode not in (0, 3):
+        sys.stderr.write(result.stderr)
+        raise RuntimeError("hcsmooth could not write %s" % out)
 
 
 def process_mebibytes(binary):
@@ -274,7 +291,8 @@ def main():
     ap.add_argument("--peers", action="store_true", help="run MSQ_DRIVER and UNTANGLE3D too")
     ap.add_argument("--cases", default=None, help="comma-separated case names")
     ap.add_argument("--threads", default="1,2", help="thread counts to run (default 1,2)")
-    ap.add_argument("--repeat", type=int, default=1, help="runs per thread count (best kept)")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="runs per thread count, alternating between the counts (best kept)")
     ap.add_argument("--variants", default=None,
                     help="NAME=FLAGS;... hcsmooth flag sets to compare (see the module doc)")
     ap.add_argument("--only-variants", action="store_true",
@@ -299,14 +317,16 @@ def main():
         print("load average at the end: %s" % load_average())
         return
 
-    results = {}
+    # Repeats alternate between the thread counts (1, 2, 1, 2, ...), so that a change of the
+    # machine's load falls on both; each repeat's speed-up is printed besides the best's.
+    results, repeats = {}, {}
     for name in names:
-        for t in ([] if args.only_variants else threads):
-            best = None
-            for _ in range(args.repeat):
+        for _ in range(args.repeat):
+            for t in ([] if args.only_variants else threads):
                 r = smooth(name, t)
-                best = r if best is None or r["smoothing"] < best["smoothing"] else best
-            results[(name, t)] = best
+                repeats.setdefault((name, t), []).append(r)
+                best = results.get((name, t))
+                results[(name, t)] = r if best is None or r["smoothing"] < best["smoothing"] else best
     rows = []
     for (name, t), r in results.items():  # empty with --only-variants
         rows.append((name, t, r["wall"], r["smoothing"], r["cpu"], r["sweeps"],
@@ -326,11 +346,19 @@ def main():
             for t in threads[1:]:
                 r = results[(name, t)]
                 same = np.array_equal(read_points(base["output"]), read_points(r["output"]))
+                each = [a["smoothing"] / b["smoothing"]
+                        for a, b in zip(repeats[(name, 1)], repeats[(name, t)])]
+                stages = [stage_seconds(base, k) / stage_seconds(r, k) for k in STAGES]
                 scaling.append((name, t, base["smoothing"] / r["smoothing"],
-                                "identical" if same else "DIFFERENT"))
-        print_table("thread scaling (smoothing time with 1 thread / with N threads)",
-                    ["case", "threads", "speed-up", "nodes vs 1 thread"], scaling,
-                    ["%s", "%d", "%.2f", "%s"])
+                                " ".join("%.2f" % x for x in each), min(each)) +
+                               tuple(stages) + ("identical" if same else "DIFFERENT",))
+        print_table("thread scaling (smoothing time with 1 thread / with N threads: of the best "
+                    "runs, of each repeat (1 and N threads alternately), and per stage of the "
+                    "best runs, from the history's stage seconds)",
+                    ["case", "threads", "speed-up", "each repeat", "worst"] +
+                    ["%s" % k.replace("Seconds", "").lower() for k in STAGES] +
+                    ["nodes vs 1 thread"], scaling,
+                    ["%s", "%d", "%.2f", "%s", "%.2f"] + ["%.2f"] * len(STAGES) + ["%s"])
 
     if args.peers and results:
         peer_rows = []
