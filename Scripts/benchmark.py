@@ -6,11 +6,14 @@ second, minimum and mean quality, inverted cells and peak memory; with 1 and 2 t
 that the nodes are bit-identical and prints the speed-up. With --peers it runs Mesquite's shape
 improver and untangle3d (built outside the project, see /work/shared/peers/README.md or any
 build of trilinos/mesquite with a ShapeImprover driver and of ssloy/invertible-maps) on the same
-meshes and prints their figures and our time ratios. The last table names every target of the
-performance issue with the measured figure. A benchmark: it prints, it never fails on a number.
+meshes and prints their figures and our time ratios. With --propeller-1m the last line gives the
+1M-tet targets (wall time, peak memory over the input grid's). A benchmark: it prints, it never
+fails on a number.
 
     Scripts/benchmark [--propeller-1m] [--peers] [--cases gear,bracket,...] [--threads 1,2]
-                      [--repeat N] [--variants NAME=FLAGS;...] [--plot] [--keep DIR]
+                      [--repeat N] [--capacity] [--variants NAME=FLAGS;...] [--plot] [--keep DIR]
+    capacity: two 1-thread runs of each case side by side give the cores the machine gives us
+    (2 when idle), the bound of the 2-thread speed-up on that machine at that moment
     variants: each case once per set of hcsmooth flags (at the largest thread count), side by
     side with ratios to the first, e.g. --variants "paper=--active-set 0;default=;p6=--exponent 6"
     plot: Documentation/pictures/sweeps_<case>.png of the variants' histories (plot_history.py)
@@ -124,6 +127,27 @@ def smooth(name, threads, extra=(), tag="", binary=None):
             "rate": visits / h[-1]["Seconds"] if h[-1]["Seconds"] > 0 else float("nan"),
             "min": h[-1]["MinimumQuality"], "mean": h[-1]["MeanQuality"],
             "inverted": int(h[-1]["InvertedCount"]), "output": out, "history": h}
+
+
+def capacity(name, solo):
+    """Cores the machine gives a run of ours, measured: two 1-thread runs of case `name` side by
+    side, 2 x (smoothing seconds alone) / (their mean smoothing seconds). 2 on an idle 2-core
+    machine; less when other work takes CPU from ours or the two runs contend for memory. The
+    2-thread speed-up cannot exceed it, and its ratio to it is the threads' own efficiency."""
+    mesh, cad, flags, _ = CASES[name]
+    runs = []
+    for k in range(2):
+        out = os.path.join(OUT, "%s-pair%d.vtu" % (name, k))
+        command = [HCSMOOTH, os.path.join(DATA, mesh), "--cad", os.path.join(DATA, cad), "-o",
+                   out, "--history", out[:-4] + ".csv", "--threads", "1", "-q"] + flags
+        runs.append((subprocess.Popen(command, stdout=subprocess.DEVNULL,
+                                      stderr=subprocess.DEVNULL), out[:-4] + ".csv"))
+    seconds = []
+    for process, csv_path in runs:
+        if process.wait() not in (0, 3):
+            raise RuntimeError("failed: the side-by-side runs of %s" % name)
+        seconds.append(history(csv_path)[-1]["Seconds"])
+    return 2.0 * solo / (sum(seconds) / 2.0)
 
 
 STAGES = ["CurveSeconds", "SurfaceSeconds", "VolumeSeconds", "EvaluationSeconds"]
@@ -293,6 +317,8 @@ def main():
     ap.add_argument("--threads", default="1,2", help="thread counts to run (default 1,2)")
     ap.add_argument("--repeat", type=int, default=1,
                     help="runs per thread count, alternating between the counts (best kept)")
+    ap.add_argument("--capacity", action="store_true",
+                    help="also run two 1-thread runs side by side: the cores the machine gives")
     ap.add_argument("--variants", default=None,
                     help="NAME=FLAGS;... hcsmooth flag sets to compare (see the module doc)")
     ap.add_argument("--only-variants", action="store_true",
@@ -349,16 +375,23 @@ def main():
                 each = [a["smoothing"] / b["smoothing"]
                         for a, b in zip(repeats[(name, 1)], repeats[(name, t)])]
                 stages = [stage_seconds(base, k) / stage_seconds(r, k) for k in STAGES]
+                cores = capacity(name, base["smoothing"]) if args.capacity and t == 2 else None
                 scaling.append((name, t, base["smoothing"] / r["smoothing"],
                                 " ".join("%.2f" % x for x in each), min(each)) +
-                               tuple(stages) + ("identical" if same else "DIFFERENT",))
+                               tuple(stages) +
+                               ("%.2f" % cores if cores else "",
+                                "%.2f" % (base["smoothing"] / r["smoothing"] / cores)
+                                if cores else "",
+                                "identical" if same else "DIFFERENT"))
         print_table("thread scaling (smoothing time with 1 thread / with N threads: of the best "
                     "runs, of each repeat (1 and N threads alternately), and per stage of the "
-                    "best runs, from the history's stage seconds)",
+                    "best runs, from the history's stage seconds; with --capacity the cores two "
+                    "1-thread runs side by side got, and the speed-up over it)",
                     ["case", "threads", "speed-up", "each repeat", "worst"] +
                     ["%s" % k.replace("Seconds", "").lower() for k in STAGES] +
-                    ["nodes vs 1 thread"], scaling,
-                    ["%s", "%d", "%.2f", "%s", "%.2f"] + ["%.2f"] * len(STAGES) + ["%s"])
+                    ["capacity", "efficiency", "nodes vs 1 thread"], scaling,
+                    ["%s", "%d", "%.2f", "%s", "%.2f"] + ["%.2f"] * len(STAGES) +
+                    ["%s", "%s", "%s"])
 
     if args.peers and results:
         peer_rows = []
