@@ -13,7 +13,7 @@ fails on a number.
     Scripts/benchmark [--propeller-1m] [--peers] [--cases gear,bracket,...] [--threads 1,2]
                       [--repeat N] [--capacity] [--variants NAME=FLAGS;...] [--plot] [--keep DIR]
     capacity: two 1-thread runs of each case side by side give the cores the machine gives us
-    (2 when idle), the bound of the 2-thread speed-up on that machine at that moment
+    (2 when idle): what the 2-thread speed-up can reach at that moment, one sample of the load
     variants: each case once per set of hcsmooth flags (at the largest thread count), side by
     side with ratios to the first, e.g. --variants "paper=--active-set 0;default=;p6=--exponent 6"
     plot: Documentation/pictures/sweeps_<case>.png of the variants' histories (plot_history.py)
@@ -132,8 +132,9 @@ def smooth(name, threads, extra=(), tag="", binary=None):
 def capacity(name, solo):
     """Cores the machine gives a run of ours, measured: two 1-thread runs of case `name` side by
     side, 2 x (smoothing seconds alone) / (their mean smoothing seconds). 2 on an idle 2-core
-    machine; less when other work takes CPU from ours or the two runs contend for memory. The
-    2-thread speed-up cannot exceed it, and its ratio to it is the threads' own efficiency."""
+    machine; less when other work takes CPU from ours or the two runs contend for memory. What
+    the 2-thread speed-up can reach at that moment; a single sample of a changing load, so the
+    ratio of the speed-up to it (the threads' own efficiency) can exceed 1."""
     mesh, cad, flags, _ = CASES[name]
     runs = []
     for k in range(2):
