@@ -55,6 +55,9 @@ public:
     const double* coordinates,
     double* samples) const;
 
+  /// Brings covered cell c's J_k to `coordinates` now (as CellJacobianCache::Follow, and why).
+  void Follow(long long c, const double* coordinates) const { Refresh(c, coordinates); }
+
   /// The certificate of covered cell c with node a at y (as Samples).
   JacobianCertificate Certify(long long c,
     int a,

@@ -60,6 +60,12 @@ public:
     double* hessian,
     double exponent = 2.0) const;
 
+  /// Brings cached cell c's S to `coordinates` now (what every use of the cell does first). The
+  /// smoother calls it for the cells of a node as soon as the node moves, so that the updates a
+  /// cell receives, and when it is recomputed from scratch, depend on the order of the moves
+  /// only, not on when the cell is next evaluated: the same on every piece of a distributed run.
+  void Follow(long long c, const double* coordinates) const { Refresh(c, coordinates); }
+
   /// For a node stencil (hcsNodeStencil.h): brings cell c's S to `coordinates` and returns
   /// them, row-major Dimension x Dimension per point, the quadrature points first and then the
   /// node samples (Points(c) in all).

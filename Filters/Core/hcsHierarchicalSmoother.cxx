@@ -1,6 +1,8 @@
 #include "hcsHierarchicalSmoother.h"
 
 #include "hcsBoundaryClassification.h"
+#include "hcsCellCertificateCache.h"
+#include "hcsCellJacobianCache.h"
 #include "hcsCertificateRule.h"
 #include "hcsCurveBracket.h"
 #include "hcsGlobalColouring.h"
@@ -402,6 +404,8 @@ private:
     ProgressMeter& meter);
   void SmoothColour(Stage stage, const std::vector<long long>& colour, bool parallel);
   void RefreshCopies(int stage, int colour);
+  void FollowNode(long long n);
+  void FollowAllCells();
   double VisitNode(long long n, Stage stage, const GeometryModel* geometry, int& rejected);
   double MoveNode(long long n, Stage stage, const NodeSolveResult& solved);
   NodeSolveResult SolveNode(long long n,
@@ -526,6 +530,7 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   }
   ScheduleStages(nodes, ranks);
   CloneGeometryPerThread(nodes.NeedGeometry() || Planar_);
+  FollowAllCells();
 }
 
 // The colours of every stage, the same on every piece of a distributed mesh
@@ -663,6 +668,7 @@ void SmootherRun::RefreshCopies(int stage, int colour)
     {
       StepGuard(Objective_, Topology_, Cells_, Rules_, n).Commit(point);
     }
+    FollowNode(n);
     const double dx = point[0] - before[3 * k];
     const double dy = point[1] - before[3 * k + 1];
     const double dz = point[2] - before[3 * k + 2];
@@ -671,6 +677,53 @@ void SmootherRun::RefreshCopies(int stage, int colour)
     if (displacement > ActiveThreshold_)
     {
       MarkNeighbourhood(n);
+    }
+  }
+}
+
+// The stored Jacobians of the Lagrange cells around node n (hcsCellJacobianCache.h,
+// hcsCellCertificateCache.h) take its move at once. Left to the next use of each cell, the
+// updates were grouped by when a cell was used, and a piece uses a cell whose other nodes move
+// on other pieces less often than the serial run: the same result to rounding, not bit for bit.
+// A colour holds one node of a cell at most, so its visits write disjoint cells.
+void SmootherRun::FollowNode(long long n)
+{
+  const CellJacobianCache* jacobians = Objective_.JacobianCache();
+  const CellCertificateCache* certificates = Objective_.CertificateCache();
+  if (jacobians == nullptr && certificates == nullptr)
+  {
+    return;
+  }
+  const auto i = static_cast<std::size_t>(n);
+  for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
+  {
+    const long long c = Topology_.NodeCells[static_cast<std::size_t>(k)];
+    if (jacobians != nullptr && jacobians->Covers(c))
+    {
+      jacobians->Follow(c, Objective_.Coordinates());
+    }
+    if (certificates != nullptr && certificates->Covers(c))
+    {
+      certificates->Follow(c, Objective_.Coordinates());
+    }
+  }
+}
+
+// Every stored cell computed from the starting coordinates, before any node moves (a cell's
+// first use would otherwise compute it at whatever coordinates it then has).
+void SmootherRun::FollowAllCells()
+{
+  const CellJacobianCache* jacobians = Objective_.JacobianCache();
+  const CellCertificateCache* certificates = Objective_.CertificateCache();
+  for (long long c = 0; c < Mesh_.NumberOfCells(); ++c)
+  {
+    if (jacobians != nullptr && jacobians->Covers(c))
+    {
+      jacobians->Follow(c, Objective_.Coordinates());
+    }
+    if (certificates != nullptr && certificates->Covers(c))
+    {
+      certificates->Follow(c, Objective_.Coordinates());
     }
   }
 }
@@ -759,7 +812,13 @@ double SmootherRun::VisitNode(long long n,
   if (!Options_.GuaranteeValidity)
   {
     const NodeSolveResult solved = SolveNode(n, stage, geometry, nullptr);
-    return solved.Moved ? MoveNode(n, stage, solved) : -1.0;
+    if (!solved.Moved)
+    {
+      return -1.0;
+    }
+    const double displacement = MoveNode(n, stage, solved);
+    FollowNode(n);
+    return displacement;
   }
   StepGuard guard(Objective_, Topology_, Cells_, Rules_, n);
   const NodeSolveResult solved = SolveNode(n, stage, geometry, &guard);
@@ -769,7 +828,9 @@ double SmootherRun::VisitNode(long long n,
     return -1.0;
   }
   guard.Commit(solved.Position);
-  return MoveNode(n, stage, solved);
+  const double displacement = MoveNode(n, stage, solved);
+  FollowNode(n);
+  return displacement;
 }
 
 // Writes a solved node and returns its displacement relative to its local size.

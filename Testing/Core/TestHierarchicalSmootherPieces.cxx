@@ -5,7 +5,10 @@
 // mesh (its plane frame is global), a graded anisotropic mesh. The reference is the serial Run
 // of the whole mesh; the pieces are built here, independently of the VTK layer.
 #include "TestHierarchicalSmootherGeometry.h"
+#include "hcsHighOrderTestModels.h"
 #include "hcsPieceTestUtilities.h"
+
+#include "hcsDegreeElevation.h"
 
 #include "hcsGlobalColouring.h"
 #include "hcsHierarchicalSmoother.h"
@@ -175,6 +178,31 @@ TEST(HierarchicalSmootherPieces, ActiveSetSweepsMatchTheSerialRun)
   {
     SCOPED_TRACE(random ? "random pieces" : "slabs");
     ExpectPiecesMatchSerial(model, input, { 3, random, SomePiece, 1, 1.0 }, 30);
+  }
+}
+
+TEST(HierarchicalSmootherPieces, LagrangeCellsMatchTheSerialRun)
+{
+  // The stored Jacobians of Lagrange cells (hcsCellJacobianCache.h, hcsCellCertificateCache.h)
+  // are updated one moved node at a time; a piece evaluates a cell whose other nodes move on
+  // other pieces less often than the serial run does, so the updates must not depend on when
+  // the cell is next evaluated.
+  const hcs_test::AnalyticModel model = hcs_highorder_test::CubeModel();
+  for (const bool tetrahedra : { false, true })
+  {
+    SCOPED_TRACE(tetrahedra ? "tetrahedra of order 2" : "hexahedra of order 2");
+    const int n = 3;
+    const hcs::SmoothingMesh linear = hcs_test::MakeCubeMesh(n, tetrahedra);
+    hcs::DegreeElevationOptions options;
+    options.Order = 2;
+    hcs::DegreeElevationResult elevated = hcs::ElevateDegree(linear, model, options);
+    ASSERT_TRUE(elevated.Message.empty()) << elevated.Message;
+    hcs_test::RandomizeOnEntities(elevated.Mesh, model, 0.5 / n, 0.2, 0.2, 0.3, 17);
+    for (const int pieces : { 2, 3 })
+    {
+      SCOPED_TRACE(std::to_string(pieces) + " random pieces");
+      ExpectPiecesMatchSerial(model, elevated.Mesh, { pieces, true, SomePiece }, 6);
+    }
   }
 }
 

@@ -12,6 +12,8 @@ CASES = {
     "propeller6": ("propeller.msh", "propeller.step", 6),
     "propeller": ("propeller.msh", "propeller.step", 0),
     "fig1": ("fig1_face.msh", "fig1_face.step", 0),
+    # gmsh's own order-4 hexahedra: the stored Jacobians of Lagrange cells on pieces
+    "toyp4": ("toy_block_p4.msh", "toy_block.step", 1),
 }
 
 # A .pvtu of the propeller in 3 pieces (the reader's pieces), for reading with any rank count.

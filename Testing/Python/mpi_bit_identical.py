@@ -7,7 +7,8 @@ The serial reference is hcsmooth's (mpi_serial_reference.py). The partitions: th
 pieces, ParaView's Redistribute DataSet of them, and a .pvtu of 3 pieces (on 4 ranks one rank
 gets none). Each rank count runs its own mix of the gear (hexahedra, 85 % inverted) and the
 propeller (tetrahedra, a B-spline blade), to convergence or for a few sweeps, with 1 or 2 threads
-per rank; 2D planar quads (Fig. 1) on 1 and 2 ranks. A run with 2 threads per rank fails when a
+per rank; 2D planar quads (Fig. 1) on 1 and 2 ranks; gmsh's order-4 toy block (Lagrange
+hexahedra) on 2 and 3 ranks. A run with 2 threads per rank fails when a
 rank may use fewer cores than that (a rank bound to one core, as OpenMPI binds 2 ranks unless
 told --bind-to none, would run its TBB arena on one thread and test nothing of the threads)."""
 import os
@@ -36,8 +37,10 @@ os.makedirs(out_dir, exist_ok=True)
 # (case, partition, threads per rank) for each rank count.
 RUNS = {
     1: [("gear4", "reader", 1), ("propeller6", "pvtu", 1), ("fig1", "reader", 1)],
-    2: [("gear4", "redistribute", 2), ("propeller", "reader", 1), ("fig1", "reader", 1)],
-    3: [("gear", "reader", 1), ("propeller6", "pvtu", 1), ("propeller6", "redistribute", 1)],
+    2: [("gear4", "redistribute", 2), ("propeller", "reader", 1), ("fig1", "reader", 1),
+        ("toyp4", "redistribute", 1)],
+    3: [("gear", "reader", 1), ("propeller6", "pvtu", 1), ("propeller6", "redistribute", 1),
+        ("toyp4", "reader", 1)],
     4: [("gear4", "reader", 1), ("gear4", "redistribute", 1), ("propeller6", "pvtu", 1)],
 }
 

@@ -20,7 +20,10 @@ for case in cases.CASES:
                "--max-sweeps", str(cases.sweeps(case)), "-q"]
     result = subprocess.run(command, capture_output=True, text=True, timeout=1200)
     print(case, "exit", result.returncode, result.stderr.strip())
-    failed = failed or result.returncode != 0 or not os.path.exists(cases.reference_path(case))
+    # Exit 3: cells still inverted (gmsh's order-4 block after one sweep); still a result the
+    # distributed runs must reproduce.
+    failed = failed or result.returncode not in (0, 3) or \
+        not os.path.exists(cases.reference_path(case))
 
 # The pieces a serial process asks the reader for, one by one.
 reader = vtkGmshCADMeshReader()
