@@ -9,6 +9,16 @@
 namespace hcs
 {
 
+namespace
+{
+// |b - a| along the edge, the nearer way round on a periodic one.
+double Gap(const ParameterRange& range, double a, double b)
+{
+  const double period = range.Max - range.Min;
+  return std::abs(range.Periodic && period > 0.0 ? std::remainder(b - a, period) : b - a);
+}
+} // namespace
+
 void CurveBrackets::AddOnce(std::vector<Neighbour>& list, const Neighbour& neighbour)
 {
   const bool known = std::any_of(list.begin(),
@@ -50,6 +60,7 @@ CurveBrackets CurveBrackets::Build(const SmoothingMesh& mesh,
       {
         Neighbour neighbour;
         neighbour.Node = m;
+        neighbour.InputGap = Gap(range, mesh.NodeParameters[2 * j], mesh.NodeParameters[2 * i]);
         AddOnce(list, neighbour);
       }
       else if (mesh.NodeDimension[j] == 0)
@@ -65,6 +76,7 @@ CurveBrackets CurveBrackets::Build(const SmoothingMesh& mesh,
           {
             Neighbour neighbour;
             neighbour.Parameter = t;
+            neighbour.InputGap = Gap(range, t, mesh.NodeParameters[2 * i]);
             AddOnce(list, neighbour);
           }
         }
@@ -112,7 +124,8 @@ ParameterRange CurveBrackets::Bracket(long long n,
   double t,
   const double* nodeParameters,
   const ParameterRange& edge,
-  double margin) const
+  double margin,
+  double floor) const
 {
   const auto i = static_cast<std::size_t>(n);
   if (i + 1 >= Offsets_.size())
@@ -123,6 +136,8 @@ ParameterRange CurveBrackets::Bracket(long long n,
   const bool periodic = edge.Periodic && period > 0.0;
   double below = -std::numeric_limits<double>::infinity();
   double above = std::numeric_limits<double>::infinity();
+  double gapBelow = 0.0;
+  double gapAbove = 0.0;
   for (long long k = Offsets_[i]; k < Offsets_[i + 1]; ++k)
   {
     const Neighbour& neighbour = Neighbours_[static_cast<std::size_t>(k)];
@@ -133,13 +148,15 @@ ParameterRange CurveBrackets::Bracket(long long n,
     {
       d = std::remainder(d, period); // the nearer way round
     }
-    if (d > 0.0)
+    if (d > 0.0 && t + d < above)
     {
-      above = std::min(above, t + d);
+      above = t + d;
+      gapAbove = neighbour.InputGap;
     }
-    else if (d < 0.0)
+    else if (d < 0.0 && t + d > below)
     {
-      below = std::max(below, t + d);
+      below = t + d;
+      gapBelow = neighbour.InputGap;
     }
   }
   const long long neighbours = Offsets_[i + 1] - Offsets_[i];
@@ -158,8 +175,16 @@ ParameterRange CurveBrackets::Bracket(long long n,
     }
   }
   ParameterRange range;
-  range.Min = std::isfinite(below) ? below + margin * (t - below) : edge.Min;
-  range.Max = std::isfinite(above) ? above - margin * (above - t) : edge.Max;
+  // Strictly inside, and never closer to a neighbour than `floor` of their input gap: the
+  // margin alone lets a node pulled towards its neighbour close 99 % of the gap visit after
+  // visit, onto the neighbour's parameter to the last digit (a degenerate cell that no later
+  // visit can open). A node already closer may move away only.
+  range.Min = std::isfinite(below)
+                ? std::min(t, below + std::max(margin * (t - below), floor * gapBelow))
+                : edge.Min;
+  range.Max = std::isfinite(above)
+                ? std::max(t, above - std::max(margin * (above - t), floor * gapAbove))
+                : edge.Max;
   if (!periodic)
   {
     range.Min = std::max(range.Min, edge.Min);

@@ -2,7 +2,9 @@
 // next curve nodes, or the CAD vertex at the edge's end), on the unit-square quad mesh whose
 // bottom edge y = 0 carries nodes at t = i / n; a node whose neighbours are both on one side (a
 // swapped input) is left free in the whole edge range, a node with a single known neighbour is
-// bounded by it and the edge's end; a periodic edge brackets across its seam.
+// bounded by it and the edge's end; a periodic edge brackets across its seam; a node pulled
+// towards its neighbour visit after visit never comes closer than the floor (5 % of their gap on
+// the input mesh), and one already closer may only move away.
 #include "TestHierarchicalSmootherGeometry.h"
 
 #include "hcsCurveBracket.h"
@@ -40,16 +42,21 @@ TEST(CurveBracket, NodesStayBetweenTheirNeighbours)
   ASSERT_EQ(edge.Min, 0.0);
   ASSERT_EQ(edge.Max, 1.0);
 
-  // Middle node 2 (t = 0.5): between nodes 1 and 3 (t = 0.25, 0.75), less 1 % of each gap.
+  // Middle node 2 (t = 0.5): between nodes 1 and 3 (t = 0.25, 0.75), less the floor (5 % of
+  // the input gap, larger than the margin of 1 % of the current gap).
   const double* t = mesh.NodeParameters.data();
   hcs::ParameterRange r = brackets.Bracket(BottomNode(2), t[2 * BottomNode(2)], t, edge);
-  EXPECT_NEAR(r.Min, 0.25 + 0.01 * 0.25, 1e-15);
-  EXPECT_NEAR(r.Max, 0.75 - 0.01 * 0.25, 1e-15);
+  EXPECT_NEAR(r.Min, 0.25 + 0.05 * 0.25, 1e-15);
+  EXPECT_NEAR(r.Max, 0.75 - 0.05 * 0.25, 1e-15);
   EXPECT_FALSE(r.Periodic);
   // Node 1: its lower neighbour is the CAD vertex at t = 0.
   r = brackets.Bracket(BottomNode(1), t[2 * BottomNode(1)], t, edge);
-  EXPECT_NEAR(r.Min, 0.0 + 0.01 * 0.25, 1e-15);
-  EXPECT_NEAR(r.Max, 0.5 - 0.01 * 0.25, 1e-15);
+  EXPECT_NEAR(r.Min, 0.0 + 0.05 * 0.25, 1e-15);
+  EXPECT_NEAR(r.Max, 0.5 - 0.05 * 0.25, 1e-15);
+  // Without the floor, the margin of the current gaps alone.
+  r = brackets.Bracket(BottomNode(2), 0.5, t, edge, 0.01, 0.0);
+  EXPECT_NEAR(r.Min, 0.25 + 0.01 * 0.25, 1e-15);
+  EXPECT_NEAR(r.Max, 0.75 - 0.01 * 0.25, 1e-15);
 
   // A CAD vertex that is not recognised as the edge's end (here: moved off it) leaves node 1
   // with one neighbour: it is bounded by node 2 above and by the edge's end below.
@@ -60,7 +67,7 @@ TEST(CurveBracket, NodesStayBetweenTheirNeighbours)
       hcs::CurveBrackets::Build(moved, topology, model, curveNodes);
     r = oneSided.Bracket(BottomNode(1), 0.25, moved.NodeParameters.data(), edge);
     EXPECT_EQ(r.Min, edge.Min);
-    EXPECT_NEAR(r.Max, 0.5 - 0.01 * 0.25, 1e-15);
+    EXPECT_NEAR(r.Max, 0.5 - 0.05 * 0.25, 1e-15);
   }
 
   // Swap nodes 1 and 2 along the curve: node 2 now sits at t = 0.25 with both neighbours
@@ -111,7 +118,35 @@ TEST(CurveBracket, PeriodicEdgeBracketsAcrossTheSeam)
   const double t = mesh.NodeParameters[2 * last];
   const hcs::ParameterRange r = brackets.Bracket(last, t, mesh.NodeParameters.data(), edge);
   const double gap = period / n;
-  EXPECT_NEAR(r.Min, t - gap + 0.01 * gap, 1e-12);
-  EXPECT_NEAR(r.Max, t + gap - 0.01 * gap, 1e-12) << "the vertex beyond the seam bounds it";
+  EXPECT_NEAR(r.Min, t - gap + 0.05 * gap, 1e-12);
+  EXPECT_NEAR(r.Max, t + gap - 0.05 * gap, 1e-12) << "the vertex beyond the seam bounds it";
   EXPECT_FALSE(r.Periodic);
+}
+
+// The collapse of the campaign's fig1 and toy block cases: the objective of an inverted cell
+// falls as the cell shrinks, so a visit moves the node as far towards its neighbour as the
+// bracket lets it, visit after visit. With the margin alone the gap shrinks to 1 % at each
+// visit (1e-40 of it after 20); the floor keeps it at 5 % of the input gap.
+TEST(CurveBracket, ANodePulledTowardsItsNeighbourStopsAtTheFloor)
+{
+  const hcs_test::AnalyticModel model = hcs_test::MakeUnitSquareModel();
+  hcs::SmoothingMesh mesh = hcs_test::MakeSquareQuadMesh(N);
+  const hcs::SmoothingTopology topology = hcs::SmoothingTopology::Build(mesh);
+  const long long node = BottomNode(2);
+  const hcs::CurveBrackets brackets = hcs::CurveBrackets::Build(mesh, topology, model, { node });
+  const hcs::ParameterRange edge = model.CurveRange(mesh.NodeTag[static_cast<std::size_t>(node)]);
+  double* t = mesh.NodeParameters.data();
+  for (int visit = 0; visit < 20; ++visit)
+  {
+    t[2 * node] = brackets.Bracket(node, t[2 * node], t, edge).Max;
+  }
+  EXPECT_NEAR(0.75 - t[2 * node], 0.05 * 0.25, 1e-12) << "node 3 is at t = 0.75";
+
+  // Its neighbour came closer than the floor (another node's move, or the input): the node may
+  // move away from it, not towards it.
+  t[2 * node] = 0.5;
+  t[2 * BottomNode(3)] = 0.501;
+  const hcs::ParameterRange r = brackets.Bracket(node, 0.5, t, edge);
+  EXPECT_EQ(r.Max, 0.5);
+  EXPECT_NEAR(r.Min, 0.25 + 0.05 * 0.25, 1e-15);
 }
