@@ -19,6 +19,7 @@
 #include "hcsRegularization.h"
 #include "hcsSmoothingFrame.h"
 #include "hcsStepGuard.h"
+#include "hcsSurfaceOrder.h"
 
 #include <algorithm>
 #include <atomic>
@@ -26,6 +27,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace hcs
@@ -432,6 +434,7 @@ private:
   /// Planar-mesh interior nodes move on their face when the geometry knows it.
   const int FaceCount_;
   CurveBrackets Brackets_;
+  SurfaceOrder Order_; ///< boundary facets of the surface nodes (validity guarantee on)
   StageSchedule Stages_[3];
   long long VisitsPerSweep_ = 0;
   const SmootherOptions Options_;
@@ -528,6 +531,11 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   {
     Brackets_ = CurveBrackets::Build(Mesh_, Topology_, *Geometry_, nodes.Curve);
   }
+  // Surface nodes keep their boundary facets in order (see hcsSurfaceOrder.h); collective.
+  if (Geometry_ != nullptr && options.GuaranteeValidity && options.KeepSurfaceOrder)
+  {
+    Order_ = SurfaceOrder::Build(Mesh_, Topology_, *Geometry_, nodes.Surface, Collectives_);
+  }
   ScheduleStages(nodes, ranks);
   CloneGeometryPerThread(nodes.NeedGeometry() || Planar_);
   FollowAllCells();
@@ -597,6 +605,10 @@ bool SmootherRun::Sweep(int sweep, bool full, SweepTally& tally, ProgressMeter& 
   FullSweep_ = full;
   for (int k = 0; k < 3; ++k)
   {
+    if (k == 1 && Geometry_ != nullptr)
+    {
+      Order_.UpdateBoundaryCorners(Mesh_.Points.data(), *Geometry_); // the curve nodes moved
+    }
     const auto start = Clock::now();
     const bool go = SmoothStage(k, Stages_[k], sweep, tally, meter);
     tally.StageSeconds[k] += SecondsSince(start);
@@ -821,6 +833,24 @@ double SmootherRun::VisitNode(long long n,
     return displacement;
   }
   StepGuard guard(Objective_, Topology_, Cells_, Rules_, n);
+  std::optional<SurfaceOrderCheck> order;
+  if (stage == Stage::Surface && Order_.HasFacets(n))
+  {
+    const double* uv = Mesh_.NodeParameters.data() + 2 * n;
+    double du[3];
+    double dv[3];
+    geometry->SurfaceD2(Mesh_.NodeTag[i], uv[0], uv[1], nullptr, du, dv, nullptr, nullptr, nullptr);
+    const auto tag = static_cast<std::size_t>(Mesh_.NodeTag[i]);
+    order.emplace(Order_,
+      Mesh_.NodeParameters.data(),
+      n,
+      Mesh_.NodeTag[i],
+      Ranges_.U[tag],
+      Ranges_.V[tag],
+      du,
+      dv);
+    guard.RequireOrder(&*order);
+  }
   const NodeSolveResult solved = SolveNode(n, stage, geometry, &guard);
   rejected = guard.Rejections();
   if (!solved.Moved)

@@ -54,6 +54,12 @@ struct SmootherOptions
   /// where cells are inverted their number around the node never grows. Off: the objective
   /// alone decides (the paper's method).
   bool GuaranteeValidity = true;
+  /// With GuaranteeValidity: a surface node's visit also keeps the boundary facets around it
+  /// that are in order in (u, v) in order (hcsSurfaceOrder.h), as a curve node stays between
+  /// its neighbours. Off by default: on the stress campaign it untangles the boundary-layer
+  /// meshes it was built for but leaves more cells on the toy block, whose top face turns over
+  /// within one element (Documentation/stress-campaign.md).
+  bool KeepSurfaceOrder = false;
   /// Active set: after the first sweep a node is visited only if a node it shares a cell with
   /// (or itself) moved by more than ActiveSetFraction * Tolerance (relative to that node's local
   /// size) since its previous visit; nodes whose neighbourhood stood still would barely move.

@@ -120,7 +120,8 @@ bool IsPositiveDefinite(const Eigen::Matrix<double, K, K>& H)
 ///   double Derivatives(const Eigen::Matrix<double,K,1>& q, Eigen::Matrix<double,K,1>& g,
 ///     Eigen::Matrix<double,K,K>& H, Eigen::Matrix<double,3,K>& J, double x[3]) const;
 ///   void LimitStep(Eigen::Matrix<double,K,1>& p) const;  // e.g. at most half a period
-///   bool Admits(const double x[3]) const;  // may the point move to x (a validity guard)?
+///   bool Admits(const Eigen::Matrix<double,K,1>& q, const double x[3]) const;  // may the
+///     point move to q, x (a validity guard)?
 /// x receives the mapped point of the final q. Every accepted step strictly decreases value.
 template<class Problem>
 NewtonStatistics MinimizeNewton(const Problem& problem,
@@ -159,7 +160,7 @@ NewtonStatistics MinimizeNewton(const Problem& problem,
     }
     // The validity guard (hcsStepGuard.h) is asked only about trials the line search would
     // take: a refused one is a failed trial, the step is halved.
-    if (!problem.Admits(xTrial))
+    if (!problem.Admits(trial, xTrial))
     {
       return false;
     }

@@ -259,7 +259,10 @@ public:
   {
   }
 
-  bool Admits(const double x[3]) const { return Guard_ == nullptr || Guard_->Admits(x); }
+  bool Admits(const Vector& q, const double x[3]) const
+  {
+    return Guard_ == nullptr || Guard_->Admits(x, q.data());
+  }
 
   const Map& Parameterization() const { return Parameterization_; }
   bool Normalize(Vector& q) const { return Parameterization_.Normalize(q); }
@@ -476,7 +479,7 @@ bool TangentPlaneStep(const LocalObjective& objective,
       const double trialValue = objective.Value(node, xTrial);
       if (std::isfinite(trialValue) && trialValue < value &&
           trialValue <= value + options.ArmijoFactor * alpha * slope &&
-          (guard == nullptr || guard->Admits(xTrial)))
+          (guard == nullptr || guard->Admits(xTrial, q.data())))
       {
         u = q(0);
         v = q(1);

@@ -108,9 +108,10 @@ bool StepGuard::Evaluate(const double x[3], bool enforce) const
   return !enforce || Guarded() || invalid <= InvalidBefore_;
 }
 
-bool StepGuard::Admits(const double x[3]) const
+bool StepGuard::Admits(const double x[3], const double* parameters) const
 {
-  HaveLast_ = Evaluate(x, true);
+  HaveLast_ = (Order_ == nullptr || (parameters != nullptr && Order_->Admits(parameters))) &&
+              Evaluate(x, true);
   if (!HaveLast_)
   {
     ++Rejections_;

@@ -24,6 +24,7 @@
 #include "hcsJacobianValidity.h"
 #include "hcsLocalObjective.h"
 #include "hcsMeshState.h"
+#include "hcsSurfaceOrder.h"
 
 #include <vector>
 
@@ -47,14 +48,20 @@ public:
     long long node);
 
   /// True when moving the node to xyz position x keeps the rules. Remembers the states of the
-  /// last admitted position.
-  bool Admits(const double x[3]) const;
+  /// last admitted position. `parameters`: the node's parameters there ((u, v) of a surface
+  /// node), which the order check reads; a trial without them is refused when it is set.
+  bool Admits(const double x[3], const double* parameters = nullptr) const;
 
   /// The node was moved to x: stores the states of its cells there.
   void Commit(const double x[3]);
 
   /// Every cell around the node was proved valid at the start of the visit.
   bool Guarded() const { return InvalidBefore_ == 0; }
+
+  /// A surface node's visit also keeps its boundary facets in order (hcsSurfaceOrder.h): a
+  /// trial the check refuses (at the trial's (u, v)) is refused. Not owned; null (the default)
+  /// for no check.
+  void RequireOrder(const SurfaceOrderCheck* order) { Order_ = order; }
 
   /// Trials refused since construction.
   int Rejections() const { return Rejections_; }
@@ -76,6 +83,7 @@ private:
   int Count_;
   long long Node_;
   int InvalidBefore_ = 0;
+  const SurfaceOrderCheck* Order_ = nullptr;
   mutable int Rejections_ = 0;
   // The last admitted position and the states there.
   mutable bool HaveLast_ = false;
