@@ -20,7 +20,8 @@
 // Types whose samples already decide the sign (triangle, tetrahedron, quadrilateral: their
 // certificate's points are among the default rule's), pyramids (their determinant lattice is on
 // the base face, where a volume rule cannot put weight) and Lagrange elements keep their rule:
-// CertificateReference() returns ReferenceElement::Get(type, order) for them.
+// CertificateReference() returns ReferenceElement::Get(type, order) for them (a Lagrange cell
+// blind to its fold gets the witness of hcsLagrangeFoldWitness.h instead).
 //
 // The fold between the points. A cell can also be positive at every point of that rule and
 // still negative somewhere (a quadratic determinant along an edge, positive at both ends and at

@@ -7,6 +7,7 @@
 #include "hcsCurveBracket.h"
 #include "hcsGlobalColouring.h"
 #include "hcsHilbertCurve.h"
+#include "hcsLagrangeFoldWitness.h"
 #include "hcsLocalObjective.h"
 #include "hcsMeshReordering.h"
 #include "hcsMeshState.h"
@@ -952,7 +953,7 @@ void SmootherRun::ChooseCellRules()
 {
   CellRules_.resize(Cells_.Valid.size());
   Witnesses_.clear();
-  double X[3 * 8];
+  std::vector<double> X(static_cast<std::size_t>(3 * MaximumElementNodeCount));
   for (std::size_t c = 0; c < CellRules_.size(); ++c)
   {
     const ReferenceElement* standard = Topology_.CellReference[c];
@@ -965,10 +966,22 @@ void SmootherRun::ChooseCellRules()
     double xi[3];
     if (Mesh_.Dimension == 3 && standard->Order() == 1)
     {
-      Objective_.GatherCell(static_cast<long long>(c), -1, nullptr, X);
-      if (FindFoldWitness(*CellRules_[c], X, xi) < std::numeric_limits<double>::infinity())
+      Objective_.GatherCell(static_cast<long long>(c), -1, nullptr, X.data());
+      if (FindFoldWitness(*CellRules_[c], X.data(), xi) < std::numeric_limits<double>::infinity())
       {
         Witnesses_.push_back(WitnessReference(standard->Type(), xi));
+        CellRules_[c] = Witnesses_.back().get();
+      }
+    }
+    else if (standard->Order() > 1)
+    {
+      // Lagrange cells blind to their fold: the point where det J is smallest
+      // (hcsLagrangeFoldWitness.h).
+      Objective_.GatherCell(static_cast<long long>(c), -1, nullptr, X.data());
+      if (FindLagrangeFoldWitness(*standard, X.data(), xi) <
+          std::numeric_limits<double>::infinity())
+      {
+        Witnesses_.push_back(LagrangeWitnessReference(standard->Type(), standard->Order(), xi));
         CellRules_[c] = Witnesses_.back().get();
       }
     }

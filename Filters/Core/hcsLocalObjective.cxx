@@ -68,6 +68,13 @@ int LocalObjective::GatherCell(long long cell, int a, const double* y, double* X
   return count;
 }
 
+bool LocalObjective::UsesStoredJacobians(long long cell) const
+{
+  return Cache_ && Cache_->Covers(cell) &&
+         (CellRules_ == nullptr || CellRules_[static_cast<std::size_t>(cell)] ==
+                                     Topology_->CellReference[static_cast<std::size_t>(cell)]);
+}
+
 double LocalObjective::Value(long long node, const double x[3]) const
 {
   double y[3];
@@ -79,7 +86,7 @@ double LocalObjective::Value(long long node, const double x[3]) const
   {
     const auto slot = static_cast<std::size_t>(k);
     const long long cell = Topology_->NodeCells[slot];
-    if (Cache_ && Cache_->Covers(cell))
+    if (UsesStoredJacobians(cell))
     {
       value += Cache_->Value(
         cell, Topology_->NodeLocalIndex[slot], y, Coordinates_, CellDelta(cell), Exponent_);
@@ -111,7 +118,7 @@ double LocalObjective::Derivatives(long long node,
     const int a = Topology_->NodeLocalIndex[slot];
     double ge[3];
     double he[9];
-    if (Cache_ && Cache_->Covers(cell))
+    if (UsesStoredJacobians(cell))
     {
       value += Cache_->Derivatives(cell, a, y, Coordinates_, CellDelta(cell), ge, he, Exponent_);
     }

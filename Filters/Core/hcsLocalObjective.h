@@ -101,6 +101,10 @@ public:
 
   /// The stored Jacobians of the Lagrange cells (null for a linear mesh).
   const CellJacobianCache* JacobianCache() const { return Cache_.get(); }
+  /// True when cell `cell`'s objective comes from the stored Jacobians: a Lagrange cell with its
+  /// default rule. A cell given a rule of its own (a fold's witness, hcsLagrangeFoldWitness.h)
+  /// is evaluated from its nodes with that rule.
+  bool UsesStoredJacobians(long long cell) const;
   /// The stored Jacobians at the validity certificate's points (hcsCellCertificateCache.h),
   /// for the step guard; null for a linear mesh.
   const CellCertificateCache* CertificateCache() const { return Certificates_.get(); }

@@ -65,10 +65,10 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
       coordinates,
       y0,
       objective.CellDelta(static_cast<long long>(cell)) };
-    const CellJacobianCache* cache = objective.JacobianCache();
-    if (cache != nullptr && cache->Covers(static_cast<long long>(cell)))
+    if (objective.UsesStoredJacobians(static_cast<long long>(cell)))
     {
-      term = AddStoredCellTerms<N>(*cache, static_cast<long long>(cell), view, term);
+      term =
+        AddStoredCellTerms<N>(*objective.JacobianCache(), static_cast<long long>(cell), view, term);
       continue;
     }
     // The linear cells with their node count known at compile time (unrolled loops).

@@ -283,7 +283,7 @@ hcs::SmoothingMesh SmoothAndCheck(const hcs::SmoothingMesh& tangled,
   hcs::SmoothingMesh mesh = tangled;
   hcs::SmootherOptions options;
   options.Threads = threads;
-  options.MaximumSweeps = 60;
+  options.MaximumSweeps = 100;
   const hcs::HierarchicalSmoother smoother(&model, options);
   const hcs::SmootherResult result = smoother.Run(mesh);
   EXPECT_TRUE(result.Message.empty() || result.Converged) << result.Message;
@@ -300,11 +300,11 @@ hcs::SmoothingMesh SmoothAndCheck(const hcs::SmoothingMesh& tangled,
     result.History.size() - 1);
   if (tangledInput)
   {
-    // Tangled input: the smoother removes most inversions but does not guarantee all (a fold
-    // between the objective's samples that the certificate finds, theory-high-order.md,
-    // section 6): at least three quarters of the inverted cells must go.
+    // Tangled input: every inversion must go. Without the fold's witness (a fold between the
+    // objective's samples that the certificate finds, theory-high-order.md, section 6) 2 to 9
+    // cells stayed inverted on these meshes.
     EXPECT_GT(before.Overall.Inverted, 0) << "the randomised mesh must be tangled";
-    EXPECT_LT(4 * after.Overall.Inverted, before.Overall.Inverted);
+    EXPECT_EQ(after.Overall.Inverted, 0);
   }
   else
   {
@@ -328,7 +328,7 @@ hcs::SmoothingMesh SmoothAndCheck(const hcs::SmoothingMesh& tangled,
   return mesh;
 }
 
-TEST(HierarchicalSmootherLagrange, TangledElevatedCubeLosesMostInversionsOnItsEntities)
+TEST(HierarchicalSmootherLagrange, TangledElevatedCubeIsUntangledOnItsEntities)
 {
   const AnalyticModel model = CubeModel();
   for (const bool tetrahedra : { false, true })
@@ -348,7 +348,7 @@ TEST(HierarchicalSmootherLagrange, TangledElevatedCubeLosesMostInversionsOnItsEn
   }
 }
 
-TEST(HierarchicalSmootherLagrange, TangledElevatedHollowCylinderLosesMostInversionsAcrossItsSeams)
+TEST(HierarchicalSmootherLagrange, TangledElevatedHollowCylinderIsUntangledAcrossItsSeams)
 {
   const AnalyticModel model = HollowCylinderModel();
   for (int p = 2; p <= 3; ++p)
