@@ -3,10 +3,17 @@
 For every case, each Gmsh optimizer runs on the mesh merged onto its STEP model (so Gmsh knows
 the geometry), and hcsmooth runs hierarchically and with fixed boundary. The quality of every
 result is measured the same way, by `hcsmooth --dry-run` (the quality filter of this project:
-1 / distortion, inverted cells count as 0). Prints a table; a benchmark, it never fails on a
-number. Run with Debian's /usr/bin/python3 (it has the gmsh module):
+1 / distortion, inverted cells count as 0; for Lagrange cells "inverted" means not proved valid
+by the Bezier certificate). Prints a table; a benchmark, it never fails on a number. Run with
+Debian's /usr/bin/python3 (it has the gmsh module):
 
     /usr/bin/python3 Scripts/compare_gmsh.py [--build build] [--cases fig1_face,gear]
+        [--time-limit SECONDS]
+
+The high-order case (toy_block_p4: gmsh's own degree-4 mesh of the tangled toy block) runs
+Gmsh's high-order optimizer ("HighOrder") and hcsmooth with a bounded number of sweeps. Every
+run is a child process killed after --time-limit seconds (default 600): Gmsh's optimizer ran
+for more than 15 minutes on this block. A killed run is printed as "timed out after N s".
 """
 import argparse
 import csv
@@ -27,7 +34,12 @@ CASES = {
     "toy_block": ("toy_block.msh", "toy_block.step", ["Relocate3D"]),
     "gear": ("gear_half_randomized.msh", "gear_half.step", ["Relocate3D"]),
     "propeller": ("propeller.msh", "propeller.step", ["", "Relocate3D"]),
+    "toy_block_p4": ("toy_block_p4.msh", "toy_block.step", ["HighOrder"]),
 }
+
+# Extra hcsmooth flags per case: an order-4 sweep costs tens of seconds, so the high-order case
+# runs a bounded number of sweeps.
+HCSMOOTH_FLAGS = {"toy_block_p4": ["--max-sweeps", "10"]}
 
 # Runs in a child process: Gmsh is a process-wide singleton, and an optimizer may abort.
 GMSH_CHILD = r"""
@@ -64,11 +76,23 @@ def quality_of(hcsmooth, mesh, step):
     return table_rows(run.stdout) if run.returncode == 0 else None
 
 
+def run_limited(command, limit):
+    """subprocess.run with a time limit; returns (completed process or None, wall seconds)."""
+    start = time.time()
+    try:
+        return subprocess.run(command, capture_output=True, text=True, timeout=limit), \
+            time.time() - start
+    except subprocess.TimeoutExpired:
+        return None, time.time() - start
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--cases", default=",".join(CASES))
     ap.add_argument("--gmsh-iterations", type=int, default=5)
+    ap.add_argument("--time-limit", type=float, default=600.0,
+                    help="seconds after which a run (Gmsh or hcsmooth) is killed")
     args = ap.parse_args()
     hcsmooth = os.path.join(args.build, "bin", "hcsmooth")
     if not os.path.exists(hcsmooth):
@@ -92,21 +116,29 @@ def main():
             show("input", quality_of(hcsmooth, mesh, step), None)
             for optimizer in optimizers:
                 out = os.path.join(tmp, "%s_%s.msh" % (name, optimizer or "default"))
-                run = subprocess.run([sys.executable, "-c", GMSH_CHILD, step, mesh, optimizer,
-                                      str(args.gmsh_iterations), out],
-                                     capture_output=True, text=True, timeout=3600)
-                seconds = re.search(r"SECONDS ([0-9.]+)", run.stdout)
+                run, wall = run_limited([sys.executable, "-c", GMSH_CHILD, step, mesh, optimizer,
+                                         str(args.gmsh_iterations), out], args.time_limit)
                 label = "gmsh %s x%d" % (optimizer or "(default tet)", args.gmsh_iterations)
+                if run is None:
+                    print("%-14s %-26s timed out after %.0f s" % (name, label, wall))
+                    continue
+                seconds = re.search(r"SECONDS ([0-9.]+)", run.stdout)
                 rows = quality_of(hcsmooth, out, step) if run.returncode == 0 else None
                 show(label, rows, float(seconds.group(1)) if seconds else None)
             for label, flags in (("hcsmooth fixed boundary", ["--fixed-boundary"]),
                                  ("hcsmooth hierarchical", [])):
                 out = os.path.join(tmp, "%s.vtu" % name)
                 history = os.path.join(tmp, "%s.csv" % name)
-                run = subprocess.run([hcsmooth, mesh, "--cad", step, "-o", out, "--history",
-                                      history, "-q"] + flags, capture_output=True, text=True)
+                run, wall = run_limited([hcsmooth, mesh, "--cad", step, "-o", out, "--history",
+                                         history, "-q"] + flags + HCSMOOTH_FLAGS.get(name, []),
+                                        args.time_limit)
+                if run is None:
+                    print("%-14s %-26s timed out after %.0f s" % (name, label, wall))
+                    continue
                 rows, seconds = None, None
-                if run.returncode == 0:
+                # Exit code 3: written, but some cells are still inverted (the table says how
+                # many).
+                if run.returncode in (0, 3):
                     rows = quality_of(hcsmooth, out, step)
                     # Smoothing time only (the Seconds column of the last sweep), like Gmsh's.
                     with open(history) as f:
