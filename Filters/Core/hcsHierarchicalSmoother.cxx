@@ -973,7 +973,7 @@ void SmootherRun::ChooseCellRules()
         CellRules_[c] = Witnesses_.back().get();
       }
     }
-    else if (standard->Order() > 1)
+    else if (standard->Order() > 1 && standard->Order() <= MaximumLagrangeWitnessOrder)
     {
       // Lagrange cells blind to their fold: the point where det J is smallest
       // (hcsLagrangeFoldWitness.h).

@@ -30,6 +30,12 @@ namespace hcs
 
 class ReferenceElement;
 
+/// The smoother gives witnesses to Lagrange cells of orders 2 to this one. Why not higher: on
+/// randomised order-4 cubes (TestHierarchicalSmootherLagrange, OrderFourGuard...) the witness
+/// made things worse, 8 inverted cells staying 8 and collapsing where 3 sweeps without it leave
+/// 1; the cause is not understood yet (theory-high-order.md, section 6).
+constexpr int MaximumLagrangeWitnessOrder = 3;
+
 /// For a Lagrange cell (ref of order >= 2, X: Dimension coordinates per node) positive at every
 /// quadrature point and node of ref: the master point where det J (sign-corrected so that the
 /// ideal element is positive, master units) is smallest, from the certificate's lattice samples
