@@ -409,6 +409,7 @@ private:
   void RefreshCopies(int stage, int colour);
   void FollowNode(long long n);
   void FollowAllCells();
+  void FollowCell(long long c);
   double VisitNode(long long n, Stage stage, const GeometryModel* geometry, int& rejected);
   double MoveNode(long long n, Stage stage, const NodeSolveResult& solved);
   NodeSolveResult SolveNode(long long n,
@@ -539,7 +540,10 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   }
   ScheduleStages(nodes, ranks);
   CloneGeometryPerThread(nodes.NeedGeometry() || Planar_);
-  FollowAllCells();
+  if (Objective_.JacobianCache() != nullptr || Objective_.CertificateCache() != nullptr)
+  {
+    FollowAllCells();
+  }
 }
 
 // The colours of every stage, the same on every piece of a distributed mesh
@@ -701,24 +705,14 @@ void SmootherRun::RefreshCopies(int stage, int colour)
 // A colour holds one node of a cell at most, so its visits write disjoint cells.
 void SmootherRun::FollowNode(long long n)
 {
-  const CellJacobianCache* jacobians = Objective_.JacobianCache();
-  const CellCertificateCache* certificates = Objective_.CertificateCache();
-  if (jacobians == nullptr && certificates == nullptr)
+  if (Objective_.JacobianCache() == nullptr && Objective_.CertificateCache() == nullptr)
   {
-    return;
+    return; // a linear mesh: nothing stored (every visit passes here)
   }
   const auto i = static_cast<std::size_t>(n);
   for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
   {
-    const long long c = Topology_.NodeCells[static_cast<std::size_t>(k)];
-    if (jacobians != nullptr && jacobians->Covers(c))
-    {
-      jacobians->Follow(c, Objective_.Coordinates());
-    }
-    if (certificates != nullptr && certificates->Covers(c))
-    {
-      certificates->Follow(c, Objective_.Coordinates());
-    }
+    FollowCell(Topology_.NodeCells[static_cast<std::size_t>(k)]);
   }
 }
 
@@ -726,18 +720,24 @@ void SmootherRun::FollowNode(long long n)
 // first use would otherwise compute it at whatever coordinates it then has).
 void SmootherRun::FollowAllCells()
 {
-  const CellJacobianCache* jacobians = Objective_.JacobianCache();
-  const CellCertificateCache* certificates = Objective_.CertificateCache();
   for (long long c = 0; c < Mesh_.NumberOfCells(); ++c)
   {
-    if (jacobians != nullptr && jacobians->Covers(c))
-    {
-      jacobians->Follow(c, Objective_.Coordinates());
-    }
-    if (certificates != nullptr && certificates->Covers(c))
-    {
-      certificates->Follow(c, Objective_.Coordinates());
-    }
+    FollowCell(c);
+  }
+}
+
+// Brings the stored Jacobians of cell c, if it has any, to the working coordinates.
+void SmootherRun::FollowCell(long long c)
+{
+  const CellJacobianCache* jacobians = Objective_.JacobianCache();
+  const CellCertificateCache* certificates = Objective_.CertificateCache();
+  if (jacobians != nullptr && jacobians->Covers(c))
+  {
+    jacobians->Follow(c, Objective_.Coordinates());
+  }
+  if (certificates != nullptr && certificates->Covers(c))
+  {
+    certificates->Follow(c, Objective_.Coordinates());
   }
 }
 
