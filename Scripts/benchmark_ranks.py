@@ -14,7 +14,7 @@ bit-identity check of the 2-rank points against hcsmooth's, and the scaling mode
 Documentation/distributed.md evaluated on the measured figures up to 64 ranks. A benchmark: it
 prints, it never fails on a number.
 
-    Scripts/benchmark_ranks [--max-sweeps N] [--repeats N] [--keep DIR]
+    Scripts/benchmark_ranks [--max-sweeps N] [--repeats N] [--keep DIR] [--yield]
 """
 import argparse
 import csv
