@@ -1099,6 +1099,178 @@ std::string StatusMessage(const SmootherResult& result, const SmootherOptions& o
   return message.str();
 }
 
+// Every check of the input, agreed on by all pieces before the first collective step: the mesh,
+// the options, the piece, the boundary classification, then the nodes' entities in the model.
+std::string CheckInputs(const SmoothingMesh& mesh,
+  const GeometryModel* geometry,
+  const SmootherOptions& options,
+  const MeshPiece* piece)
+{
+  const PieceCollectives collectives(piece);
+  std::string message = ValidateSmoothingMesh(mesh);
+  if (message.empty())
+  {
+    message = CheckOptions(options);
+  }
+  if (message.empty() && piece)
+  {
+    message = piece->Validate(mesh);
+  }
+  if (message.empty())
+  {
+    message = CheckBoundaryClassification(mesh, piece);
+  }
+  if (!collectives.AllTrue(message.empty(), message))
+  {
+    return message;
+  }
+  message = CheckGeometry(mesh, geometry, CollectStageNodes(mesh, options, piece));
+  collectives.AllTrue(message.empty(), message);
+  return message;
+}
+
+// The loop of Algorithm 1 over a SmootherRun: sweep 0 records the input, every sweep records its
+// figures and chooses the next sweep's delta and rules, and the loop ends at convergence (line
+// 20), after MaximumSweeps, or when the caller aborts.
+class SweepLoop
+{
+public:
+  SweepLoop(SmootherRun& run,
+    const SmootherOptions& options,
+    const PieceCollectives& collectives,
+    Clock::time_point start)
+    : Run_(run)
+    , Options_(options)
+    , Collectives_(collectives)
+    , Start_(start)
+  {
+  }
+
+  SmootherResult Iterate(const std::function<bool(double)>& progress)
+  {
+    const long long inputInverted = RecordInput();
+    ProgressMeter meter(
+      progress, Options_.MaximumSweeps, Options_.Tolerance, Run_.VisitsPerSweep(), Collectives_);
+    if (!meter.Start())
+    {
+      return Abort("aborted before the first sweep", inputInverted);
+    }
+    bool full = true; // the first sweep visits every node
+    for (int sweep = 1; sweep <= Options_.MaximumSweeps; ++sweep)
+    {
+      SweepTally tally;
+      if (!SweepAndRecord(sweep, full, tally, meter))
+      {
+        return Abort("aborted by the caller during sweep " + std::to_string(sweep),
+          Run_.Evaluate(false).Inverted);
+      }
+      if (IsConverged(tally.MaximumDisplacement, full))
+      {
+        Result_.Converged = true;
+        break;
+      }
+      meter.AfterSweep(sweep, tally.MaximumDisplacement);
+    }
+    meter.Finish();
+    return Finish(Result_.History.back().InvertedCount);
+  }
+
+private:
+  // Sweep 0: the input state and its objective with the delta the first sweep will use; the
+  // input's minimum quality becomes the guard's floor (0 when the input has inverted cells).
+  long long RecordInput()
+  {
+    const MeshState input = Run_.Evaluate(false);
+    Result_.InitialInverted = input.Inverted;
+    Result_.Colours = Run_.Colours();
+    Run_.SetQualityFloor(input.MinimumQuality);
+    Delta_ = Run_.ChooseDelta(input);
+    Run_.ChooseCellRules();
+    const MeshState evaluated = Run_.Evaluate(true); // before the clock is read
+    Result_.History.push_back(MakeRecord(0, evaluated, Delta_, Seconds()));
+    return input.Inverted;
+  }
+
+  // Lines 3-19 of Algorithm 1, then the sweep's objective with its own deltas (monotone within
+  // the sweep) and the deltas and rules of the next sweep from the new state. False on abort.
+  bool SweepAndRecord(int sweep, bool full, SweepTally& tally, ProgressMeter& meter)
+  {
+    const double exchangeBefore = Run_.ExchangeSeconds();
+    const long long valuesBefore = Run_.ExchangeValues();
+    if (!Run_.Sweep(sweep, full, tally, meter))
+    {
+      return false;
+    }
+    MergeTally(Collectives_, tally);
+    const Clock::time_point evaluation = Clock::now();
+    const MeshState state = Run_.Evaluate(true);
+    SweepRecord record = MakeRecord(sweep, state, Delta_, Seconds());
+    record.MaximumDisplacement = tally.MaximumDisplacement;
+    record.NodeVisits = tally.Visits;
+    record.MovedNodes = tally.Moved;
+    record.RejectedSteps = tally.Rejected;
+    record.FullSweep = full;
+    record.CurveSeconds = tally.StageSeconds[0];
+    record.SurfaceSeconds = tally.StageSeconds[1];
+    record.VolumeSeconds = tally.StageSeconds[2];
+    record.ExchangeSeconds = Collectives_.Distributed()
+                               ? Collectives_.Maximum(Run_.ExchangeSeconds() - exchangeBefore)
+                               : 0.0;
+    record.ExchangeValues = Collectives_.Sum(Run_.ExchangeValues() - valuesBefore);
+    Delta_ = Run_.ChooseDelta(state);
+    Run_.ChooseCellRules();
+    record.EvaluationSeconds = SecondsSince(evaluation);
+    Result_.History.push_back(record);
+    return true;
+  }
+
+  // Line 20 of Algorithm 1, judged on a sweep that visited every node: after an active-set sweep
+  // below the tolerance, a full sweep checks the nodes it skipped. Sets whether the next sweep
+  // is full.
+  bool IsConverged(double maximumDisplacement, bool& full) const
+  {
+    if (maximumDisplacement < Options_.Tolerance)
+    {
+      if (full)
+      {
+        return true;
+      }
+      full = true;
+    }
+    else
+    {
+      full = !(Options_.ActiveSetFraction > 0.0);
+    }
+    return false;
+  }
+
+  SmootherResult Abort(const std::string& message, long long inverted)
+  {
+    Result_.Aborted = true;
+    Result_.Message = message;
+    return Finish(inverted);
+  }
+
+  SmootherResult Finish(long long inverted)
+  {
+    Result_.FinalInverted = inverted;
+    Result_.Untangled = inverted == 0;
+    const std::string status = StatusMessage(Result_, Options_);
+    Result_.Message =
+      Result_.Aborted ? Result_.Message + (status.empty() ? "" : "; " + status) : status;
+    return Result_;
+  }
+
+  double Seconds() const { return SecondsSince(Start_); }
+
+  SmootherRun& Run_;
+  const SmootherOptions& Options_;
+  const PieceCollectives& Collectives_;
+  const Clock::time_point Start_;
+  SmootherResult Result_;
+  double Delta_ = 0.0;
+};
+
 } // namespace
 
 HierarchicalSmoother::HierarchicalSmoother(const GeometryModel* geometry, SmootherOptions options)
@@ -1113,144 +1285,41 @@ SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   return Run(mesh, nullptr, progress);
 }
 
-// Algorithm 1 of the paper.
+// Algorithm 1 of the paper: the checks, then the sweeps over the mesh renumbered for locality.
 SmootherResult HierarchicalSmoother::Run(SmoothingMesh& mesh,
   const MeshPiece* piece,
   const std::function<bool(double)>& progress) const
 {
-  const auto start = std::chrono::steady_clock::now();
-  auto elapsed = [&start]()
-  { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-
-  // Every check is agreed on by all pieces before the first collective step.
-  const PieceCollectives collectives(piece);
+  const Clock::time_point start = Clock::now();
   SmootherResult result;
-  result.Message = ValidateSmoothingMesh(mesh);
-  if (result.Message.empty())
-  {
-    result.Message = CheckOptions(Options_);
-  }
-  if (result.Message.empty() && piece)
-  {
-    result.Message = piece->Validate(mesh);
-  }
-  if (result.Message.empty())
-  {
-    result.Message = CheckBoundaryClassification(mesh, piece);
-  }
-  if (!collectives.AllTrue(result.Message.empty(), result.Message))
+  result.Message = CheckInputs(mesh, Geometry_, Options_, piece);
+  if (!result.Message.empty())
   {
     return result;
   }
-  const StageNodes nodes = CollectStageNodes(mesh, Options_, piece);
-  result.Message = CheckGeometry(mesh, Geometry_, nodes);
-  if (!collectives.AllTrue(result.Message.empty(), result.Message))
-  {
-    return result;
-  }
-
   // Nodes and cells numbered along a Hilbert curve while the mesh is smoothed, for memory
   // locality; the caller's numbering is restored on every way out (hcsMeshReordering.h). The
   // curves run through the whole mesh's boxes, and the colouring follows the nodes' curve: a
   // distributed run is bit-identical to the serial one.
-  const MeshReordering::Boxes boxes = GlobalBoxes(mesh, collectives);
+  const MeshReordering::Boxes boxes = GlobalBoxes(mesh, PieceCollectives(piece));
   const ScopedMeshReordering reordering(mesh, boxes);
   const MeshReordering& order = reordering.Reordering();
   const MeshPiece renumbered =
     piece ? piece->Renumbered(order.NewNodeIndices(), order.OldCellIndices()) : MeshPiece();
-  const PieceCollectives renumberedCollectives(piece ? &renumbered : nullptr);
+  const MeshPiece* runPiece = piece ? &renumbered : nullptr;
+  const PieceCollectives collectives(runPiece);
   SmootherRun run(mesh,
     Geometry_,
     Options_,
-    CollectStageNodes(mesh, Options_, piece ? &renumbered : nullptr),
-    renumberedCollectives,
+    CollectStageNodes(mesh, Options_, runPiece),
+    collectives,
     ColouringRanks(mesh, boxes, piece ? renumbered.NodeGlobalIds : order.OldNodeIndices()));
   if (!run.Error().empty())
   {
     result.Message = run.Error();
     return result;
   }
-  // Sweep 0: the input state, its objective with the delta the first sweep will use.
-  const MeshState input = run.Evaluate(false);
-  result.InitialInverted = input.Inverted;
-  run.SetQualityFloor(input.MinimumQuality); // 0 when the input has inverted cells
-  double delta = run.ChooseDelta(input);
-  run.ChooseCellRules();
-  result.History.push_back(MakeRecord(0, run.Evaluate(true), delta, elapsed()));
-  auto finish = [&](long long inverted)
-  {
-    result.FinalInverted = inverted;
-    result.Untangled = inverted == 0;
-    const std::string status = StatusMessage(result, Options_);
-    result.Message =
-      result.Aborted ? result.Message + (status.empty() ? "" : "; " + status) : status;
-    return result;
-  };
-  result.Colours = run.Colours();
-
-  ProgressMeter meter(progress,
-    Options_.MaximumSweeps,
-    Options_.Tolerance,
-    run.VisitsPerSweep(),
-    renumberedCollectives);
-  if (!meter.Start())
-  {
-    result.Aborted = true;
-    result.Message = "aborted before the first sweep";
-    return finish(input.Inverted);
-  }
-  bool full = true; // the first sweep visits every node
-  for (int sweep = 1; sweep <= Options_.MaximumSweeps; ++sweep)
-  {
-    SweepTally tally;
-    const double exchangeBefore = run.ExchangeSeconds();
-    const long long valuesBefore = run.ExchangeValues();
-    if (!run.Sweep(sweep, full, tally, meter))
-    {
-      result.Aborted = true;
-      result.Message = "aborted by the caller during sweep " + std::to_string(sweep);
-      return finish(run.Evaluate(false).Inverted);
-    }
-    MergeTally(collectives, tally);
-    // The objective of the sweep with its own deltas (monotone within the sweep), then the
-    // deltas of the next sweep from the new state.
-    const auto evaluation = Clock::now();
-    const MeshState state = run.Evaluate(true);
-    SweepRecord record = MakeRecord(sweep, state, delta, elapsed());
-    record.MaximumDisplacement = tally.MaximumDisplacement;
-    record.NodeVisits = tally.Visits;
-    record.MovedNodes = tally.Moved;
-    record.RejectedSteps = tally.Rejected;
-    record.FullSweep = full;
-    record.CurveSeconds = tally.StageSeconds[0];
-    record.SurfaceSeconds = tally.StageSeconds[1];
-    record.VolumeSeconds = tally.StageSeconds[2];
-    record.ExchangeSeconds =
-      piece ? collectives.Maximum(run.ExchangeSeconds() - exchangeBefore) : 0.0;
-    record.ExchangeValues = collectives.Sum(run.ExchangeValues() - valuesBefore);
-    delta = run.ChooseDelta(state);
-    run.ChooseCellRules();
-    record.EvaluationSeconds = SecondsSince(evaluation);
-    result.History.push_back(record);
-    // Line 20 of Algorithm 1, judged on a sweep that visited every node: after an active-set
-    // sweep below the tolerance, a full sweep checks the nodes it skipped.
-    if (tally.MaximumDisplacement < Options_.Tolerance)
-    {
-      if (full)
-      {
-        result.Converged = true;
-        break;
-      }
-      full = true;
-    }
-    else
-    {
-      full = !(Options_.ActiveSetFraction > 0.0);
-    }
-    meter.AfterSweep(sweep, tally.MaximumDisplacement);
-  }
-  meter.Finish();
-  return finish(result.History.back().InvertedCount);
+  return SweepLoop(run, Options_, collectives, start).Iterate(progress);
 }
 
 } // namespace hcs
