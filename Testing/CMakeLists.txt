@@ -17,7 +17,8 @@ file(MAKE_DIRECTORY "${hcs_test_output_dir}")
 # except the whole-model smoother regressions and the tangled high-order meshes below (minutes
 # each, in Release); the sanitizer build
 # (Scripts/sanitize) builds only these (target hcs_fast_tests) and runs `ctest -L fast`.
-set(hcs_slow_gtests TestSmootherGear TestSmootherPropeller TestHierarchicalSmootherLagrange)
+set(hcs_slow_gtests TestSmootherGear TestSmootherPropeller TestHierarchicalSmootherLagrange
+  TestHighOrderGearPropeller)
 add_custom_target(hcs_fast_tests)
 
 function(hcs_add_gtests folder)

@@ -3,8 +3,7 @@
 // vtkHierarchicalCADSmoother. The core has its own tests; these catch what only the VTK layer
 // does with cells of many nodes (the canonical cell order, the arrays in and out).
 
-#include "hcsSmootherTestUtilities.h"
-#include "vtkCADDegreeElevation.h"
+#include "hcsHighOrderTestUtilities.h"
 
 #include <gtest/gtest.h>
 
@@ -18,26 +17,6 @@
 namespace
 {
 using namespace hcs_test;
-
-vtkSmartPointer<vtkUnstructuredGrid> Elevate(vtkUnstructuredGrid* linear,
-  const std::string& step,
-  int order)
-{
-  vtkNew<vtkCADDegreeElevation> elevation;
-  vtkNew<ErrorCounter> errors;
-  elevation->AddObserver(vtkCommand::ErrorEvent, errors);
-  elevation->SetInputData(linear);
-  elevation->SetCADFileName(step.c_str());
-  elevation->SetOrder(order);
-  if (!elevation->Update(0, nullptr) || errors->Count > 0)
-  {
-    std::cerr << "elevation failed: " << errors->Last << "\n";
-    return nullptr;
-  }
-  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  grid->DeepCopy(elevation->GetOutputDataObject(0));
-  return grid;
-}
 
 /// How many coordinates of a point of the unit cube are 0 or 1 (to round-off).
 int CoordinatesOnTheCubeBoundary(const double x[3])
