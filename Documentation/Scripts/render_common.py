@@ -1,6 +1,7 @@
 """What the picture scripts of Documentation/Scripts share: the plugin of a build loaded into
-ParaView, the paths, a white 900x600 view, scalar bars in black, the gear's camera, the save.
-Imported by render_pictures.py and render_ranks.py (run with pvpython or pvbatch)."""
+ParaView, the paths, a white 900x600 view, scalar bars in black, the colours of Quality, the
+gear's camera, the save. Imported by render_pictures.py, render_ranks.py and
+render_high_order.py (run with pvpython or pvbatch)."""
 import os
 import sys
 
@@ -38,6 +39,19 @@ def show_scalar_bar(display, lut, view, title):
     bar.ComponentTitle = ""
     bar.TitleColor = [0, 0, 0]
     bar.LabelColor = [0, 0, 0]
+
+
+def colour_by_quality(display, view):
+    """Cells coloured by the Quality array, 0 (inverted) dark red to 1 (ideal) blue, no NaN in
+    sight (grey), with its scalar bar."""
+    simple.ColorBy(display, ("CELLS", "Quality"))
+    lut = simple.GetColorTransferFunction("Quality")
+    lut.ApplyPreset("Spectral_lowBlue", False)
+    lut.InvertTransferFunction()
+    lut.RescaleTransferFunction(0.0, 1.0)
+    lut.AutomaticRescaleRangeMode = "Never"
+    lut.NanColor = [0.6, 0.6, 0.6]
+    show_scalar_bar(display, lut, view, "Quality")
 
 
 def gear_camera(view):

@@ -38,13 +38,7 @@ def show_quality(source, view, title):
     display = simple.Show(quality, view)
     display.SetRepresentationType("Surface With Edges")
     display.NonlinearSubdivisionLevel = 3
-    simple.ColorBy(display, ("CELLS", "Quality"))
-    lut = simple.GetColorTransferFunction("Quality")
-    lut.ApplyPreset("Spectral_lowBlue", False)
-    lut.InvertTransferFunction()
-    lut.RescaleTransferFunction(0.0, 1.0)
-    lut.AutomaticRescaleRangeMode = "Never"
-    common.show_scalar_bar(display, lut, view, "Quality")
+    common.colour_by_quality(display, view)
     text = simple.Text(Text=title)
     label = simple.Show(text, view)
     label.Color = [0, 0, 0]

@@ -22,14 +22,7 @@ common.load_plugin()
 def show_quality(source, view):
     display = simple.Show(source, view)
     display.SetRepresentationType("Surface With Edges")
-    simple.ColorBy(display, ("CELLS", "Quality"))
-    lut = simple.GetColorTransferFunction("Quality")
-    lut.ApplyPreset("Spectral_lowBlue", False)
-    lut.InvertTransferFunction()
-    lut.RescaleTransferFunction(0.0, 1.0)
-    lut.AutomaticRescaleRangeMode = "Never"
-    lut.NanColor = [0.6, 0.6, 0.6]
-    common.show_scalar_bar(display, lut, view, "Quality")
+    common.colour_by_quality(display, view)
     return display
 
 
