@@ -21,6 +21,7 @@
 #include "hcsSmoothingFrame.h"
 #include "hcsStepGuard.h"
 #include "hcsSurfaceOrder.h"
+#include "hcsTangleRescue.h"
 
 #include <algorithm>
 #include <atomic>
@@ -397,6 +398,18 @@ public:
   /// else only the active ones (SmootherOptions::ActiveSetFraction). False when aborted.
   bool Sweep(int sweep, bool full, SweepTally& tally, ProgressMeter& meter);
 
+  /// The rescue of a stalled untangling (hcsTangleRescue.h) around the cells the last
+  /// Evaluate() did not prove valid, with `rings` rings of free nodes. The nodes moved.
+  long long Rescue(int rings);
+  /// The positions and parameters of every node (to keep the best state seen).
+  struct Snapshot
+  {
+    std::vector<double> Points;
+    std::vector<double> Parameters;
+  };
+  Snapshot Save() const { return { Mesh_.Points, Mesh_.NodeParameters }; }
+  void Restore(const Snapshot& snapshot);
+
 private:
   void ScheduleStages(const StageNodes& nodes, const std::vector<ColouringRank>& ranks);
   void CloneGeometryPerThread(bool needGeometry);
@@ -436,6 +449,7 @@ private:
   /// Planar-mesh interior nodes move on their face when the geometry knows it.
   const int FaceCount_;
   CurveBrackets Brackets_;
+  std::vector<unsigned char> RescueMovable_; ///< surface and interior stage nodes
   SurfaceOrder Order_; ///< boundary facets of the surface nodes (validity guarantee on)
   StageSchedule Stages_[3];
   long long VisitsPerSweep_ = 0;
@@ -537,6 +551,14 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   if (Geometry_ != nullptr && options.GuaranteeValidity && options.KeepSurfaceOrder)
   {
     Order_ = SurfaceOrder::Build(Mesh_, Topology_, *Geometry_, nodes.Surface, Collectives_);
+  }
+  RescueMovable_.assign(static_cast<std::size_t>(mesh.NumberOfNodes()), 0);
+  for (const std::vector<long long>* list : { &nodes.Curve, &nodes.Surface, &nodes.Interior })
+  {
+    for (const long long n : *list)
+    {
+      RescueMovable_[static_cast<std::size_t>(n)] = 1;
+    }
   }
   ScheduleStages(nodes, ranks);
   CloneGeometryPerThread(nodes.NeedGeometry() || Planar_);
@@ -1011,6 +1033,44 @@ void SmootherRun::WriteNode(long long n, Stage stage, const NodeSolveResult& sol
   }
 }
 
+long long SmootherRun::Rescue(int rings)
+{
+  TangleRescueOptions options;
+  options.Rings = rings;
+  const TangleRescueReport report =
+    RescueTangle(Mesh_, Topology_, Geometry_, Cells_.Valid, RescueMovable_, options);
+  if (Planar_)
+  {
+    for (long long n = 0; n < Mesh_.NumberOfNodes(); ++n)
+    {
+      Frame_.Project(Mesh_.Points.data() + 3 * n, PlaneCoordinates_.data() + 2 * n);
+    }
+  }
+  if (Objective_.JacobianCache() != nullptr || Objective_.CertificateCache() != nullptr)
+  {
+    FollowAllCells();
+  }
+  return report.MovedCurve + report.MovedSurface + report.MovedInterior;
+}
+
+void SmootherRun::Restore(const Snapshot& snapshot)
+{
+  // Copied into the same buffers: the objective reads the points where they are.
+  std::copy(snapshot.Points.begin(), snapshot.Points.end(), Mesh_.Points.begin());
+  std::copy(snapshot.Parameters.begin(), snapshot.Parameters.end(), Mesh_.NodeParameters.begin());
+  if (Planar_)
+  {
+    for (long long n = 0; n < Mesh_.NumberOfNodes(); ++n)
+    {
+      Frame_.Project(Mesh_.Points.data() + 3 * n, PlaneCoordinates_.data() + 2 * n);
+    }
+  }
+  if (Objective_.JacobianCache() != nullptr || Objective_.CertificateCache() != nullptr)
+  {
+    FollowAllCells();
+  }
+}
+
 SweepRecord MakeRecord(int sweep, const MeshState& state, double delta, double seconds)
 {
   SweepRecord entry;
@@ -1155,14 +1215,30 @@ public:
     {
       return Abort("aborted before the first sweep", inputInverted);
     }
+    int aborted = 0;
+    if (!SweepUntilConverged(1, Options_.MaximumSweeps, meter, aborted) ||
+        !RescueStall(meter, aborted))
+    {
+      return Abort("aborted by the caller during sweep " + std::to_string(aborted),
+        Run_.Evaluate(false).Inverted);
+    }
+    meter.Finish();
+    return Finish(Result_.History.back().InvertedCount);
+  }
+
+private:
+  // Sweeps first..last, until converged (Result_.Converged). False when the caller aborts, with
+  // the sweep's number in `aborted`.
+  bool SweepUntilConverged(int first, int last, ProgressMeter& meter, int& aborted)
+  {
     bool full = true; // the first sweep visits every node
-    for (int sweep = 1; sweep <= Options_.MaximumSweeps; ++sweep)
+    for (int sweep = first; sweep <= last; ++sweep)
     {
       SweepTally tally;
       if (!SweepAndRecord(sweep, full, tally, meter))
       {
-        return Abort("aborted by the caller during sweep " + std::to_string(sweep),
-          Run_.Evaluate(false).Inverted);
+        aborted = sweep;
+        return false;
       }
       if (IsConverged(tally.MaximumDisplacement, full))
       {
@@ -1171,11 +1247,79 @@ public:
       }
       meter.AfterSweep(sweep, tally.MaximumDisplacement);
     }
-    meter.Finish();
-    return Finish(Result_.History.back().InvertedCount);
+    return true;
   }
 
-private:
+  // The state a rescue round is judged by: fewer inverted cells, then a lower objective.
+  struct Best
+  {
+    SmootherRun::Snapshot State;
+    SweepRecord Record;
+    bool Converged = false;
+    bool Beaten(const SweepRecord& other) const
+    {
+      return other.InvertedCount < Record.InvertedCount ||
+             (other.InvertedCount == Record.InvertedCount && other.Objective < Record.Objective);
+    }
+  };
+
+  // The rescue of a stalled untangling (hcsTangleRescue.h), only when the sweeps ended with
+  // cells inverted: a run that untangles without it is unchanged bit for bit. Round r frees r
+  // rings around the cells left and sweeps again from the best state so far; the best state
+  // seen is returned, so a rescue never makes the result worse. Serial runs only: the patch of
+  // a distributed mesh would cross its pieces. False when the caller aborts.
+  bool RescueStall(ProgressMeter& meter, int& aborted)
+  {
+    if (!Options_.GuaranteeValidity || !WholeMesh() || Result_.History.back().InvertedCount == 0)
+    {
+      return true;
+    }
+    Best best{ Run_.Save(), Result_.History.back(), Result_.Converged };
+    for (int round = 1; round <= Options_.RescueRounds && best.Record.InvertedCount > 0; ++round)
+    {
+      Run_.Evaluate(false); // the cells of the best state
+      if (Run_.Rescue(round) == 0)
+      {
+        continue;
+      }
+      const MeshState rescued = Run_.Evaluate(true);
+      Delta_ = Run_.ChooseDelta(rescued);
+      Run_.ChooseCellRules();
+      const int next = Result_.History.back().Sweep + 1;
+      Result_.History.push_back(MakeRecord(next, rescued, Delta_, Seconds()));
+      Result_.Converged = false;
+      if (!SweepUntilConverged(next + 1, next + Options_.RescueSweeps, meter, aborted))
+      {
+        return false;
+      }
+      if (best.Beaten(Result_.History.back()))
+      {
+        best = { Run_.Save(), Result_.History.back(), Result_.Converged };
+      }
+      else
+      {
+        Run_.Restore(best.State);
+      }
+    }
+    if (best.Record.Sweep != Result_.History.back().Sweep)
+    {
+      // The last round lost: the best state again, recorded as the last row.
+      const MeshState state = Run_.Evaluate(true);
+      Result_.History.push_back(
+        MakeRecord(Result_.History.back().Sweep + 1, state, best.Record.Delta, Seconds()));
+    }
+    Result_.Converged = best.Converged;
+    return true;
+  }
+
+  // The mesh is not split into pieces (a piece that is the whole mesh counts as whole).
+  bool WholeMesh() const
+  {
+    const MeshPiece* piece = Collectives_.Piece();
+    return piece == nullptr || piece->Communicator == nullptr ||
+           piece->Communicator->NumberOfPieces() == 1;
+  }
+
   // Sweep 0: the input state and its objective with the delta the first sweep will use; the
   // input's minimum quality becomes the guard's floor (0 when the input has inverted cells).
   long long RecordInput()

@@ -84,3 +84,37 @@ TEST(SmootherToyBlock, RandomizedStallIsUntangled)
     ADD_FAILURE() << violation;
   }
 }
+
+// A stall of issue 8 the sweeps cannot undo (Testing/Data/stall/README.md): the toy block
+// randomized at 1.2 element sizes, seed 4. The sweeps end after MaximumSweeps with 1 hexahedron
+// inverted on the top face, where the spline turns over within one element and a row of surface
+// nodes stays out of order; the rescue of the stalled untangling (hcsTangleRescue.h) places the
+// nodes around it by a convex-combination map and the sweeps resume: untangled.
+TEST(SmootherToyBlock, StallOfAReversedRowIsRescued)
+{
+  const std::string step = DataPath("toy_block.step");
+  auto input = ReadMesh(std::string(HCS_TESTING_DATA_DIR) + "/stall/toy_block_s4_a1.2.msh", step);
+  ASSERT_TRUE(input);
+  const OCCTReference reference(step);
+  ASSERT_TRUE(reference.IsLoaded());
+  const SmoothingRun run = Smooth(input, step, false);
+  ASSERT_TRUE(run.Ok) << run.LastError;
+  const QualitySummary before = Summarize(WithQuality(input));
+  const QualitySummary after = Summarize(run.Grid);
+  PrintTableHeader("toy block randomized at 1.2 element sizes, seed 4");
+  PrintTableRow("input", before);
+  PrintTableRow("hierarchical", after, run.Seconds);
+  EXPECT_GT(before.Inverted, 50);
+  EXPECT_EQ(after.Inverted, 0);
+  EXPECT_EQ(CountInvertedByCornerJacobians(run.Grid), 0);
+  EXPECT_GT(after.Minimum, 0.3);
+  for (const std::string& violation : OutputContractViolations(input, run))
+  {
+    ADD_FAILURE() << violation;
+  }
+  for (const std::string& violation :
+    CADPlacementViolations(reference, run.Grid, 1e-9 * reference.ModelSize(), false))
+  {
+    ADD_FAILURE() << violation;
+  }
+}
