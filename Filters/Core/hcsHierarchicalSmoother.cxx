@@ -1189,6 +1189,10 @@ std::string CheckInputs(const SmoothingMesh& mesh,
   return message;
 }
 
+// Sweeps without a fall of the inverted count after which a run stopped by MaximumSweeps counts
+// as stalled (SweepLoop::Stalled).
+constexpr std::size_t StallSweeps = 10;
+
 // The loop of Algorithm 1 over a SmootherRun: sweep 0 records the input, every sweep records its
 // figures and chooses the next sweep's delta and rules, and the loop ends at convergence (line
 // 20), after MaximumSweeps, or when the caller aborts.
@@ -1270,7 +1274,7 @@ private:
   // a distributed mesh would cross its pieces. False when the caller aborts.
   bool RescueStall(ProgressMeter& meter, int& aborted)
   {
-    if (!Options_.GuaranteeValidity || !WholeMesh() || Result_.History.back().InvertedCount == 0)
+    if (!Options_.GuaranteeValidity || !WholeMesh() || !Stalled())
     {
       return true;
     }
@@ -1290,6 +1294,7 @@ private:
       Result_.Converged = false;
       if (!SweepUntilConverged(next + 1, next + Options_.RescueSweeps, meter, aborted))
       {
+        Run_.Restore(best.State); // the rescue may have inverted more cells than it left
         return false;
       }
       if (best.Beaten(Result_.History.back()))
@@ -1310,6 +1315,22 @@ private:
     }
     Result_.Converged = best.Converged;
     return true;
+  }
+
+  // The sweeps ended with cells inverted because they stalled: they converged, or the inverted
+  // count did not fall over the last StallSweeps sweeps; not when MaximumSweeps cut short a run
+  // that was still untangling (a budget the caller chose), nor with MaximumSweeps = 0.
+  bool Stalled() const
+  {
+    const std::vector<SweepRecord>& history = Result_.History;
+    const std::size_t last = history.size() - 1;
+    if (history.back().InvertedCount == 0 || last == 0)
+    {
+      return false;
+    }
+    return Result_.Converged ||
+           (last >= StallSweeps &&
+             history[last].InvertedCount >= history[last - StallSweeps].InvertedCount);
   }
 
   // The mesh is not split into pieces (a piece that is the whole mesh counts as whole).

@@ -60,11 +60,12 @@ struct SmootherOptions
   /// meshes it was built for but leaves more cells on the toy block, whose top face turns over
   /// within one element (Documentation/stress-campaign.md).
   bool KeepSurfaceOrder = false;
-  /// With GuaranteeValidity: when the sweeps end (converged or MaximumSweeps) with cells still
-  /// inverted, up to RescueRounds rescues (hcsTangleRescue.h, round r with r rings of free
-  /// nodes), each followed by up to RescueSweeps sweeps; the best state seen (fewest inverted
-  /// cells, then objective) is returned. 0: no rescue. Serial runs only.
-  int RescueRounds = 3;
+  /// With GuaranteeValidity: when the sweeps stall with cells still inverted (they converged, or
+  /// MaximumSweeps ended them after 10 sweeps without a fall of the inverted count), up to
+  /// RescueRounds rescues (hcsTangleRescue.h; round r with r rings of free nodes, from the best
+  /// state so far), each followed by up to RescueSweeps more sweeps; the best state seen (fewest
+  /// inverted cells, then objective) is returned. 0: no rescue. Serial runs only.
+  int RescueRounds = 8;
   int RescueSweeps = 50;
   /// Active set: after the first sweep a node is visited only if a node it shares a cell with
   /// (or itself) moved by more than ActiveSetFraction * Tolerance (relative to that node's local

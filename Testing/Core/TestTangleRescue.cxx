@@ -244,7 +244,7 @@ TEST(TangleRescue, RunsThatUntangleAloneAreUnchanged)
 
 // The best state seen is returned: however a round goes (one sweep after each rescue here, too
 // few to repair what it disturbs), never more inverted cells than when the sweeps ended, nor
-// than the input. A budget of sweeps too small to untangle makes the sweeps end tangled.
+// than the input. A coarse tolerance makes the sweeps converge, hence stall, after one sweep.
 TEST(TangleRescue, NeverWorseThanWhereTheSweepsEnded)
 {
   const int n = 4;
@@ -256,7 +256,7 @@ TEST(TangleRescue, NeverWorseThanWhereTheSweepsEnded)
     hcs_test::RandomizeOnEntities(mesh, model, 1.0 / n, 0.45, 0.45, 0.9, seed);
     hcs::SmoothingMesh other = mesh;
     hcs::SmootherOptions off;
-    off.MaximumSweeps = 1;
+    off.Tolerance = 1e3;
     off.RescueRounds = 0;
     const hcs::SmootherResult ended = hcs::HierarchicalSmoother(&model, off).Run(mesh);
     if (ended.FinalInverted == 0)
@@ -268,12 +268,36 @@ TEST(TangleRescue, NeverWorseThanWhereTheSweepsEnded)
     brief.RescueRounds = 3;
     brief.RescueSweeps = 1;
     const hcs::SmootherResult result = hcs::HierarchicalSmoother(&model, brief).Run(other);
+    EXPECT_GT(result.History.size(), ended.History.size()) << "seed " << seed << ": no rescue";
     EXPECT_LE(result.FinalInverted, ended.FinalInverted) << "seed " << seed;
     EXPECT_LE(result.FinalInverted, result.InitialInverted);
     EXPECT_EQ(result.FinalInverted, result.History.back().InvertedCount);
     EXPECT_EQ(CountInvalid(CellValidity(other)), result.FinalInverted) << "seed " << seed;
   }
   EXPECT_GT(tangled, 2) << "too few seeds left tangled by one sweep to test anything";
+}
+
+// No stall, no rescue: MaximumSweeps = 0 measures only, and a budget of sweeps that ends while
+// the inverted count still falls is the caller's choice.
+TEST(TangleRescue, ABudgetOfSweepsIsNoStall)
+{
+  const int n = 4;
+  const AnalyticModel model = WithPlaneProjections(hcs_test::MakeUnitCubeModel());
+  hcs::SmoothingMesh mesh = hcs_test::MakeCubeMesh(n);
+  hcs_test::RandomizeOnEntities(mesh, model, 1.0 / n, 0.45, 0.45, 0.9, 5);
+  for (const int sweeps : { 0, 1 })
+  {
+    hcs::SmoothingMesh copy = mesh;
+    hcs::SmootherOptions budget;
+    budget.MaximumSweeps = sweeps;
+    const hcs::SmootherResult result = hcs::HierarchicalSmoother(&model, budget).Run(copy);
+    ASSERT_GT(result.FinalInverted, 0) << sweeps << " sweeps";
+    EXPECT_EQ(result.History.size(), static_cast<std::size_t>(sweeps) + 1);
+    if (sweeps == 0)
+    {
+      EXPECT_EQ(copy.Points, mesh.Points);
+    }
+  }
 }
 
 } // namespace
