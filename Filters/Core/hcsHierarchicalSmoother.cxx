@@ -1267,8 +1267,8 @@ private:
     }
   };
 
-  // The rescue of a stalled untangling (hcsTangleRescue.h), only when the sweeps ended with
-  // cells inverted: a run that untangles without it is unchanged bit for bit. Round r frees r
+  // The rescue of a stalled untangling (hcsTangleRescue.h), only after a stall (Stalled): a run
+  // that untangles without it is unchanged bit for bit. Round r frees r
   // rings around the cells left and sweeps again from the best state so far; the best state
   // seen is returned, so a rescue never makes the result worse. Serial runs only: the patch of
   // a distributed mesh would cross its pieces. False when the caller aborts.

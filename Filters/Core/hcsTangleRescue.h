@@ -16,11 +16,14 @@
 //
 // What moves: the free nodes of the patch, i.e. the nodes whose cells all lie within `Rings`
 // rings of cells around the cells not proved valid (Rings = 1: every node of an inverted cell),
-// that the caller lets move (surface and interior stage nodes; curve nodes, CAD vertices and
-// frozen nodes never move). Surface nodes of a volume mesh are placed face by face in (u, v),
-// their neighbours being the corners joined to them by an edge of a boundary facet on their
-// face (curve and vertex corners projected onto the face), then evaluated on the surface;
-// interior nodes are placed in xyz with the new surface positions. The interior nodes of a
+// that the caller lets move (the smoother: its curve, surface and interior stage nodes; CAD
+// vertices and frozen nodes never move). In the smoother's order: curve nodes first, curve by
+// curve in t, their neighbours the curve nodes of the curve joined to them by a cell edge and
+// the CAD vertices ending it (a reversed chain comes back in order between its fixed ends); then
+// the surface nodes of a volume mesh face by face in (u, v), their neighbours being the corners
+// joined to them by an edge of a boundary facet on their face (curve and vertex corners
+// projected onto the face, where the curve nodes now are), then evaluated on the surface; last
+// the interior nodes in xyz with the new boundary positions. The interior nodes of a
 // planar mesh are placed in their face's (u, v) when the geometry knows the face, else in xyz
 // (a convex combination of points of the plane stays in the plane). A node whose new (u, v)
 // leaves its trimmed face stays where it was. Periodic parameters are unwrapped around the first
