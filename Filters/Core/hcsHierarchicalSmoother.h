@@ -152,7 +152,8 @@ public:
   /// colour; the history and the result are those of the whole mesh, the same on every piece;
   /// progress is called at the same points on every piece, and the run stops on every piece
   /// when it returns false on any. The result is bit-identical to Run() on the whole mesh with
-  /// nodes and cells numbered by their global ids. A null piece is Run(mesh, progress).
+  /// nodes and cells numbered by their global ids, unless that serial run rescues a stalled
+  /// untangling (RescueRounds), which a piece never does. A null piece is Run(mesh, progress).
   SmootherResult Run(SmoothingMesh& mesh,
     const MeshPiece* piece,
     const std::function<bool(double)>& progress = {}) const;
