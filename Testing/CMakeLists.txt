@@ -18,7 +18,7 @@ file(MAKE_DIRECTORY "${hcs_test_output_dir}")
 # each, in Release); the sanitizer build
 # (Scripts/sanitize) builds only these (target hcs_fast_tests) and runs `ctest -L fast`.
 set(hcs_slow_gtests TestSmootherGear TestSmootherPropeller TestHierarchicalSmootherLagrange
-  TestHighOrderGearPropeller)
+  TestHighOrderGearPropeller TestHighOrderToyBlock)
 add_custom_target(hcs_fast_tests)
 
 function(hcs_add_gtests folder)

@@ -26,6 +26,25 @@ double Determinant(const double* J, int d)
          J[2] * (J[3] * J[7] - J[4] * J[6]);
 }
 
+// out = scale cof(J) g: the gradient of det J with respect to the rows' common vector u when J
+// changes by u g^T.
+void CofactorTimes(const double* J, const double* g, int d, double scale, double* out)
+{
+  if (d == 2)
+  {
+    out[0] = scale * (J[3] * g[0] - J[2] * g[1]);
+    out[1] = scale * (-J[1] * g[0] + J[0] * g[1]);
+    return;
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    const double* p = J + 3 * ((i + 1) % 3);
+    const double* q = J + 3 * ((i + 2) % 3);
+    out[i] = scale * ((p[1] * q[2] - p[2] * q[1]) * g[0] + (p[2] * q[0] - p[0] * q[2]) * g[1] +
+                       (p[0] * q[1] - p[1] * q[0]) * g[2]);
+  }
+}
+
 } // namespace
 
 CellCertificateCache::CellCertificateCache(const SmoothingMesh& mesh,
@@ -181,6 +200,42 @@ void CellCertificateCache::Samples(long long c,
       }
     }
     samples[k] = orientation * Determinant(Jk, d);
+  }
+}
+
+void CellCertificateCache::SamplesAndNodeGradients(long long c,
+  int a,
+  const double* y,
+  const double* coordinates,
+  double* samples,
+  double* gradients) const
+{
+  Refresh(c, coordinates);
+  const auto slot = static_cast<std::size_t>(Slot_[static_cast<std::size_t>(c)]);
+  const Tables& tables = CellTables(c);
+  const int d = Dimension_;
+  const int points = tables.Validity->NumberOfSamples();
+  const double orientation = tables.Validity->Orientation();
+  const double* J = Jacobians_.data() + JacobianOffset_[slot];
+  const double* x = Coordinates_.data() + CoordinateOffset_[slot] + d * a;
+  double u[3] = { 0.0, 0.0, 0.0 };
+  for (int r = 0; r < d; ++r)
+  {
+    u[r] = y[r] - x[r];
+  }
+  const double* G = tables.Gradients.data() + static_cast<std::size_t>(a * points * d);
+  for (int k = 0; k < points; ++k)
+  {
+    double Jk[9];
+    for (int r = 0; r < d; ++r)
+    {
+      for (int m = 0; m < d; ++m)
+      {
+        Jk[r * d + m] = J[k * d * d + r * d + m] + u[r] * G[d * k + m];
+      }
+    }
+    samples[k] = orientation * Determinant(Jk, d);
+    CofactorTimes(Jk, G + d * k, d, orientation, gradients + d * k);
   }
 }
 

@@ -55,6 +55,17 @@ public:
     const double* coordinates,
     double* samples) const;
 
+  /// Samples() with node a (>= 0) at y, and the gradient of each sample with respect to y
+  /// (dimension doubles per point): det J_k is affine in y, gradient = orientation cof(J_k)
+  /// g_{k,a} (the rank-one change of moving node a). For the untangling penalty
+  /// (hcsDeterminantPenalty.h).
+  void SamplesAndNodeGradients(long long c,
+    int a,
+    const double* y,
+    const double* coordinates,
+    double* samples,
+    double* gradients) const;
+
   /// Brings covered cell c's J_k to `coordinates` now (as CellJacobianCache::Follow, and why).
   void Follow(long long c, const double* coordinates) const { Refresh(c, coordinates); }
 

@@ -5,6 +5,7 @@
 #include "hcsCellJacobianCache.h"
 #include "hcsCertificateRule.h"
 #include "hcsCurveBracket.h"
+#include "hcsDeterminantPenalty.h"
 #include "hcsGlobalColouring.h"
 #include "hcsHilbertCurve.h"
 #include "hcsLagrangeFoldWitness.h"
@@ -371,8 +372,11 @@ public:
   /// The delta of the next sweep from the last Evaluate(); returns the value to record.
   double ChooseDelta(const MeshState& state);
   /// The quadrature of each cell's objective in the next sweep, from the last Evaluate(): the
-  /// certificate's points too for the cells not proved valid (hcsCertificateRule.h).
+  /// certificate's points too for the cells not proved valid (hcsCertificateRule.h), and once
+  /// the untangling stalled their penalty for the Lagrange ones (hcsDeterminantPenalty.h).
   void ChooseCellRules();
+  /// The count of cells not proved valid after a sweep (hcsDeterminantPenalty.h, UntanglingStall).
+  void NoteUntangling(long long inverted) { Stall_.Note(inverted); }
   /// Guarded visits keep every cell at or above min(floor, its own quality).
   void SetQualityFloor(double floor) { Rules_.QualityFloor = floor; }
   /// Over all pieces.
@@ -457,6 +461,8 @@ private:
   CellStates Cells_;               ///< proved validity and quality of every cell
   std::vector<double> CellDeltas_; ///< automatic delta: per cell, fixed within a sweep
   std::vector<const ReferenceElement*> CellRules_; ///< objective rule per cell, fixed per sweep
+  std::vector<double> PenaltyScales_; ///< untangling penalty per cell (0: none), fixed per sweep
+  UntanglingStall Stall_;             ///< when the Lagrange cells get their penalty
   std::vector<std::unique_ptr<ReferenceElement>> Witnesses_; ///< rules with a fold's witness
   GuardRules Rules_;
   std::vector<double> Displacements_; ///< per node of the colour being visited
@@ -974,6 +980,7 @@ double SmootherRun::ChooseDelta(const MeshState& state)
 void SmootherRun::ChooseCellRules()
 {
   CellRules_.resize(Cells_.Valid.size());
+  PenaltyScales_.assign(Cells_.Valid.size(), 0.0);
   Witnesses_.clear();
   std::vector<double> X(static_cast<std::size_t>(3 * MaximumElementNodeCount));
   for (std::size_t c = 0; c < CellRules_.size(); ++c)
@@ -985,6 +992,12 @@ void SmootherRun::ChooseCellRules()
       continue;
     }
     CellRules_[c] = &CertificateReference(standard->Type(), standard->Order());
+    if (Stall_.Penalise())
+    {
+      // The untangling penalty on the det J coefficients (hcsDeterminantPenalty.h); 0 for
+      // linear cells.
+      PenaltyScales_[c] = DeterminantPenaltyScale(*standard, Topology_.CellReferenceMeasure[c]);
+    }
     double xi[3];
     if (Mesh_.Dimension == 3 && standard->Order() == 1)
     {
@@ -1009,6 +1022,9 @@ void SmootherRun::ChooseCellRules()
     }
   }
   Objective_.SetCellRules(CellRules_.data());
+  const bool penalties =
+    std::any_of(PenaltyScales_.begin(), PenaltyScales_.end(), [](double s) { return s > 0.0; });
+  Objective_.SetCellPenaltyScales(penalties ? PenaltyScales_.data() : nullptr);
 }
 
 void SmootherRun::WriteNode(long long n, Stage stage, const NodeSolveResult& solved)
@@ -1383,6 +1399,7 @@ private:
                                : 0.0;
     record.ExchangeValues = Collectives_.Sum(Run_.ExchangeValues() - valuesBefore);
     Delta_ = Run_.ChooseDelta(state);
+    Run_.NoteUntangling(state.Inverted);
     Run_.ChooseCellRules();
     record.EvaluationSeconds = SecondsSince(evaluation);
     Result_.History.push_back(record);

@@ -2,6 +2,7 @@
 
 #include "hcsCellCertificateCache.h"
 #include "hcsCellJacobianCache.h"
+#include "hcsDeterminantPenalty.h"
 #include "hcsDistortion.h"
 #include "hcsReferenceElement.h"
 
@@ -95,7 +96,54 @@ double LocalObjective::Value(long long node, const double x[3]) const
     GatherCell(cell, Topology_->NodeLocalIndex[slot], y, X);
     value += ElementObjective(CellRule(cell), X, CellDelta(cell), Exponent_);
   }
+  return value + NodePenalty(node, y, nullptr, nullptr);
+}
+
+double LocalObjective::NodePenalty(long long node, const double* y, double* g, double* H) const
+{
+  if (PenaltyScales_ == nullptr)
+  {
+    return 0.0;
+  }
+  double value = 0.0;
+  const auto n = static_cast<std::size_t>(node);
+  for (long long k = Topology_->NodeCellOffsets[n]; k < Topology_->NodeCellOffsets[n + 1]; ++k)
+  {
+    const auto slot = static_cast<std::size_t>(k);
+    value += CellPenalty(Topology_->NodeCells[slot], Topology_->NodeLocalIndex[slot], y, g, H);
+  }
   return value;
+}
+
+double LocalObjective::CellPenalty(long long cell,
+  int a,
+  const double* y,
+  double* gradient,
+  double* hessian) const
+{
+  const double scale = CellPenaltyScale(cell);
+  if (!(scale > 0.0))
+  {
+    return 0.0;
+  }
+  const auto c = static_cast<std::size_t>(cell);
+  const long long* nodes = Mesh_->CellConnectivity.data() + Mesh_->CellOffsets[c];
+  std::vector<double> z;
+  std::vector<double> dz;
+  const int count = DeterminantPenaltyCoefficients(*Topology_->CellReference[c],
+    Certificates_.get(),
+    cell,
+    nodes,
+    a,
+    y,
+    Coordinates_,
+    Dimension_,
+    scale,
+    z,
+    gradient != nullptr ? &dz : nullptr);
+  const double zero[3] = { 0.0, 0.0, 0.0 };
+  return DeterminantPenaltyAt(
+    z.data(), dz.empty() ? nullptr : dz.data(), count, Dimension_, zero, gradient, hessian);
 }
 
 double LocalObjective::Derivatives(long long node,
@@ -137,6 +185,7 @@ double LocalObjective::Derivatives(long long node,
       }
     }
   }
+  value += NodePenalty(node, y, g, H);
   LiftDerivatives(g, H, gradient, hessian);
   return value;
 }
@@ -188,7 +237,8 @@ double LocalObjective::GlobalValue() const
   for (long long c = 0; c < Mesh_->NumberOfCells(); ++c)
   {
     GatherCell(c, -1, nullptr, X);
-    value += ElementObjective(CellRule(c), X, CellDelta(c), Exponent_);
+    value += ElementObjective(CellRule(c), X, CellDelta(c), Exponent_) +
+             CellPenalty(c, -1, nullptr, nullptr, nullptr);
   }
   return value;
 }

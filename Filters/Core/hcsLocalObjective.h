@@ -65,6 +65,25 @@ public:
     const auto c = static_cast<std::size_t>(cell);
     return CellRules_ != nullptr ? *CellRules_[c] : *Topology_->CellReference[c];
   }
+  /// The scale of the untangling penalty of each cell (hcsDeterminantPenalty.h): NumberOfCells()
+  /// doubles owned by the caller, 0 for a cell without it; null: no cell has it. The smoother
+  /// gives it to the Lagrange cells the certificate does not prove valid.
+  void SetCellPenaltyScales(const double* scales) { PenaltyScales_ = scales; }
+  /// True when some cell may have a penalty (the scales were set).
+  bool HasPenalties() const { return PenaltyScales_ != nullptr; }
+  /// The penalty scale of cell `cell` (0: no penalty).
+  double CellPenaltyScale(long long cell) const
+  {
+    return PenaltyScales_ != nullptr ? PenaltyScales_[static_cast<std::size_t>(cell)] : 0.0;
+  }
+  /// The penalty of cell `cell` with its local node a at y (element coordinates; a < 0: none
+  /// replaced), and when gradient is not null its gradient and Hessian in y ADDED to gradient
+  /// (Dimension) and hessian (Dimension^2). 0 for a cell without a penalty.
+  double CellPenalty(long long cell,
+    int a,
+    const double* y,
+    double* gradient,
+    double* hessian) const;
   /// The power p of the element objective (ElementObjective): 2 is the paper's Eq. 5.
   void SetExponent(double exponent) { Exponent_ = exponent; }
   double Exponent() const { return Exponent_; }
@@ -115,6 +134,9 @@ public:
   const double* Coordinates() const { return Coordinates_; }
 
 private:
+  // The penalties of the cells around `node` at y (gradient and Hessian added when g != null).
+  double NodePenalty(long long node, const double* y, double* g, double* H) const;
+
   const SmoothingMesh* Mesh_;
   const SmoothingTopology* Topology_;
   const double* Coordinates_;
@@ -124,6 +146,7 @@ private:
   const double* CellDeltas_ = nullptr;
   const ReferenceElement* const* CellRules_ = nullptr;
   double Exponent_ = 2.0;
+  const double* PenaltyScales_ = nullptr;
   /// S at the quadrature points of the Lagrange cells (null for a linear mesh): a visit then
   /// costs the cells' quadrature points, not points times nodes (hcsCellJacobianCache.h).
   std::shared_ptr<const CellJacobianCache> Cache_;

@@ -1,6 +1,7 @@
 #include "hcsNodeStencil.h"
 
 #include "hcsCellJacobianCache.h"
+#include "hcsDeterminantPenalty.h"
 #include "hcsDistortion.h"
 #include "hcsReferenceElement.h"
 #include "hcsRegularization.h"
@@ -96,6 +97,53 @@ void NodeStencil::Build(const LocalObjective& objective, const double* y0)
     // Lagrange cells (a 6-node triangle of order 2 too): their node samples.
     term = AddSampleTerms<N>(ref, view, term);
   }
+  AddPenalties(objective, y0);
+}
+
+void NodeStencil::AddPenalties(const LocalObjective& objective, const double* y0)
+{
+  if (!objective.HasPenalties())
+  {
+    return; // no Lagrange cell lacks its proof (every linear mesh)
+  }
+  const SmoothingTopology& topology = objective.Topology();
+  const auto n = static_cast<std::size_t>(Node_);
+  std::vector<double> z;
+  std::vector<double> dz;
+  for (long long k = topology.NodeCellOffsets[n]; k < topology.NodeCellOffsets[n + 1]; ++k)
+  {
+    const auto slot = static_cast<std::size_t>(k);
+    const long long cell = topology.NodeCells[slot];
+    const double scale = objective.CellPenaltyScale(cell);
+    if (!(scale > 0.0))
+    {
+      continue;
+    }
+    const auto c = static_cast<std::size_t>(cell);
+    const int count = DeterminantPenaltyCoefficients(*topology.CellReference[c],
+      objective.CertificateCache(),
+      cell,
+      objective.Mesh().CellConnectivity.data() + objective.Mesh().CellOffsets[c],
+      topology.NodeLocalIndex[slot],
+      y0,
+      objective.Coordinates(),
+      Dimension_,
+      scale,
+      z,
+      &dz);
+    PenaltyZ_.insert(PenaltyZ_.end(), z.begin(), z.begin() + count);
+    PenaltyC_.insert(PenaltyC_.end(), dz.begin(), dz.begin() + count * Dimension_);
+  }
+}
+
+double NodeStencil::Penalty(const double* d, double* g, double* H) const
+{
+  if (PenaltyZ_.empty())
+  {
+    return 0.0;
+  }
+  return DeterminantPenaltyAt(
+    PenaltyZ_.data(), PenaltyC_.data(), static_cast<int>(PenaltyZ_.size()), Dimension_, d, g, H);
 }
 
 // A Lagrange cell from its stored S (hcsCellJacobianCache.h), quadrature points then node
@@ -480,11 +528,16 @@ double NodeStencil::Value(const double x[3]) const
   double y[3];
   Objective_->ToElementCoordinates(x, y);
   const double d[3] = { y[0] - Y0_[0], y[1] - Y0_[1], Dimension_ == 3 ? y[2] - Y0_[2] : 0.0 };
+  double value;
   if (Exponent_ != 2.0)
   {
-    return Dimension_ == 2 ? ValueImpl<2, true>(d) : ValueImpl<3, true>(d);
+    value = Dimension_ == 2 ? ValueImpl<2, true>(d) : ValueImpl<3, true>(d);
   }
-  return Dimension_ == 2 ? ValueImpl<2, false>(d) : ValueImpl<3, false>(d);
+  else
+  {
+    value = Dimension_ == 2 ? ValueImpl<2, false>(d) : ValueImpl<3, false>(d);
+  }
+  return value + Penalty(d, nullptr, nullptr);
 }
 
 double NodeStencil::Derivatives(const double x[3], double gradient[3], double hessian[9]) const
@@ -504,6 +557,7 @@ double NodeStencil::Derivatives(const double x[3], double gradient[3], double he
     value =
       Dimension_ == 2 ? DerivativesImpl<2, false>(d, g, H) : DerivativesImpl<3, false>(d, g, H);
   }
+  value += Penalty(d, g, H);
   Objective_->LiftDerivatives(g, H, gradient, hessian);
   return value;
 }

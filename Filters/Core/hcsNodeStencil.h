@@ -13,6 +13,9 @@
 // S, and no 3 x 3 matrix is built after the set-up. d is taken from x0 (not from the origin),
 // so nothing cancels when the mesh is far from the origin.
 //
+// Lagrange cells the certificate does not prove valid add their untangling penalty
+// (hcsDeterminantPenalty.h): affine coefficients of det J in the node's displacement, set up once.
+//
 // Lagrange cells add their node samples as terms of the same form
 // (ReferenceElement::SampleWeight); their S come from the objective's stored Jacobians
 // (hcsCellJacobianCache.h), one rank-one correction per point instead of a sum over the nodes.
@@ -99,6 +102,10 @@ private:
   template<int N, bool General>
   double DerivativesImpl(const double* d, double* g, double* H) const;
 
+  // The penalties' set-up and their value at d (gradient and Hessian added when g != null).
+  void AddPenalties(const LocalObjective& objective, const double* y0);
+  double Penalty(const double* d, double* g, double* H) const;
+
   const LocalObjective* Objective_;
   long long Node_;
   int Dimension_;
@@ -107,6 +114,11 @@ private:
   double Exponent_ = 2.0;
   std::array<Term, InlineTerms> Inline_;
   std::vector<Term> Overflow_;
+  // The untangling penalties of the cells around the node (hcsDeterminantPenalty.h): the
+  // normalised Bezier coefficients of det J at x0 and their gradients in d, all cells
+  // concatenated; empty for the cells the certificate proves valid and for linear meshes.
+  std::vector<double> PenaltyZ_;
+  std::vector<double> PenaltyC_;
 };
 
 } // namespace hcs

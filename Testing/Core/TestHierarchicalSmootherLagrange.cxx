@@ -300,11 +300,12 @@ hcs::SmoothingMesh SmoothAndCheck(const hcs::SmoothingMesh& tangled,
     result.History.size() - 1);
   if (tangledInput)
   {
-    // Tangled input: at most one cell in 27 of the inverted ones may stay (0 or 1 is left on
-    // these meshes; without the fold's witness, a fold between the objective's samples that the
-    // certificate finds, theory-high-order.md, section 6, 2 to 9 cells stayed).
+    // Tangled input: every cell ends proved valid. Without the fold's witness 2 to 9 cells
+    // stayed (a fold between the objective's samples that the certificate finds); with it but
+    // without the untangling penalty after a stall, the order-3 hexahedral cube kept 1
+    // (theory-high-order.md, section 6).
     EXPECT_GT(before.Overall.Inverted, 0) << "the randomised mesh must be tangled";
-    EXPECT_LE(27 * after.Overall.Inverted, before.Overall.Inverted);
+    EXPECT_EQ(after.Overall.Inverted, 0);
   }
   else
   {
@@ -328,7 +329,7 @@ hcs::SmoothingMesh SmoothAndCheck(const hcs::SmoothingMesh& tangled,
   return mesh;
 }
 
-TEST(HierarchicalSmootherLagrange, TangledElevatedCubeLosesMostInversionsOnItsEntities)
+TEST(HierarchicalSmootherLagrange, TangledElevatedCubeIsUntangledOnItsEntities)
 {
   const AnalyticModel model = CubeModel();
   for (const bool tetrahedra : { false, true })
@@ -348,7 +349,7 @@ TEST(HierarchicalSmootherLagrange, TangledElevatedCubeLosesMostInversionsOnItsEn
   }
 }
 
-TEST(HierarchicalSmootherLagrange, TangledElevatedHollowCylinderLosesMostInversionsAcrossItsSeams)
+TEST(HierarchicalSmootherLagrange, TangledElevatedHollowCylinderIsUntangledAcrossItsSeams)
 {
   const AnalyticModel model = HollowCylinderModel();
   for (int p = 2; p <= 3; ++p)

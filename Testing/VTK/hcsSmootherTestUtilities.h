@@ -118,10 +118,17 @@ struct SmoothingRun
 };
 
 /// Runs the smoother with its defaults; fixedBoundary switches the curve and surface stages off
-/// (the classic smoother of the paper's Fig. 1(b)).
-inline SmoothingRun Smooth(vtkUnstructuredGrid* input, const std::string& step, bool fixedBoundary)
+/// (the classic smoother of the paper's Fig. 1(b)); maximumSweeps > 0 replaces the default.
+inline SmoothingRun Smooth(vtkUnstructuredGrid* input,
+  const std::string& step,
+  bool fixedBoundary,
+  int maximumSweeps = 0)
 {
   vtkNew<vtkHierarchicalCADSmoother> smoother;
+  if (maximumSweeps > 0)
+  {
+    smoother->SetMaximumSweeps(maximumSweeps);
+  }
   vtkNew<ErrorCounter> errors;
   smoother->AddObserver(vtkCommand::ErrorEvent, errors);
   smoother->SetInputData(input);
