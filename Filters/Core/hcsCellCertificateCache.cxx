@@ -26,6 +26,19 @@ double Determinant(const double* J, int d)
          J[2] * (J[3] * J[7] - J[4] * J[6]);
 }
 
+// Lattice Jacobian k of a cell whose local node moved by u: the stored J plus the rank-one change
+// u g^T, g that node's shape-function gradient at the point (the node's rows of G).
+void MovedJacobian(const double* J, const double* u, const double* G, int k, int d, double* Jk)
+{
+  for (int r = 0; r < d; ++r)
+  {
+    for (int m = 0; m < d; ++m)
+    {
+      Jk[r * d + m] = J[k * d * d + r * d + m] + u[r] * G[d * k + m];
+    }
+  }
+}
+
 // out = scale cof(J) g: the gradient of det J with respect to the rows' common vector u when J
 // changes by u g^T.
 void CofactorTimes(const double* J, const double* g, int d, double scale, double* out)
@@ -192,13 +205,7 @@ void CellCertificateCache::Samples(long long c,
   for (int k = 0; k < points; ++k)
   {
     double Jk[9];
-    for (int r = 0; r < d; ++r)
-    {
-      for (int m = 0; m < d; ++m)
-      {
-        Jk[r * d + m] = J[k * d * d + r * d + m] + u[r] * G[d * k + m];
-      }
-    }
+    MovedJacobian(J, u, G, k, d, Jk);
     samples[k] = orientation * Determinant(Jk, d);
   }
 }
@@ -227,13 +234,7 @@ void CellCertificateCache::SamplesAndNodeGradients(long long c,
   for (int k = 0; k < points; ++k)
   {
     double Jk[9];
-    for (int r = 0; r < d; ++r)
-    {
-      for (int m = 0; m < d; ++m)
-      {
-        Jk[r * d + m] = J[k * d * d + r * d + m] + u[r] * G[d * k + m];
-      }
-    }
+    MovedJacobian(J, u, G, k, d, Jk);
     samples[k] = orientation * Determinant(Jk, d);
     CofactorTimes(Jk, G + d * k, d, orientation, gradients + d * k);
   }
