@@ -8,8 +8,7 @@
 // the tangled block (toy_block_p4.msh): no more cells not proved valid and a higher mean. What
 // these do not reach (0 inverted at order 4; theory-high-order.md, section 7) is printed, not
 // asserted.
-#include "hcsSmootherTestUtilities.h"
-#include "vtkCADDegreeElevation.h"
+#include "hcsHighOrderTestUtilities.h"
 
 #include <gtest/gtest.h>
 
@@ -23,26 +22,6 @@ using namespace hcs_test;
 // objective stalls (hcsDeterminantPenalty.h), short enough for CTest (each sweep of the
 // 104-cell order-4 block takes seconds).
 constexpr int HighOrderSweeps = 20;
-
-vtkSmartPointer<vtkUnstructuredGrid> Elevate(vtkUnstructuredGrid* linear,
-  const std::string& step,
-  int order)
-{
-  vtkNew<vtkCADDegreeElevation> elevation;
-  vtkNew<ErrorCounter> errors;
-  elevation->AddObserver(vtkCommand::ErrorEvent, errors);
-  elevation->SetInputData(linear);
-  elevation->SetCADFileName(step.c_str());
-  elevation->SetOrder(order);
-  if (!elevation->Update(0, nullptr) || errors->Count > 0)
-  {
-    std::cerr << "elevation failed: " << errors->Last << "\n";
-    return nullptr;
-  }
-  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  grid->DeepCopy(elevation->GetOutputDataObject(0));
-  return grid;
-}
 
 /// Curve and surface nodes on the CAD: the image of their stored parameters to round-off, and
 /// curve nodes on their (trimmed) edges. The distance of surface nodes to their TRIMMED face is

@@ -51,14 +51,13 @@ TEST(SmootherToyBlock, LinearHexMeshUntangledOnItsCurvedFaces)
 }
 } // namespace
 
-// A stall of issue 8 (Testing/Data/stall/README.md): the toy block randomized at 1.2 element
-// sizes. The smoother used to stop with 2 hexahedra inverted along an edge, positive at every
-// point its objective sampled; with the certificate's points in the objective of the cells the
-// certificate refuses (hcsCertificateRule.h), the block comes back untangled.
-TEST(SmootherToyBlock, RandomizedStallIsUntangled)
+// A randomized toy block of Testing/Data/stall smoothed with the defaults: untangled (by the
+// certificate and, independently of it, by Verdict-like corner Jacobians), a minimum above 0.3,
+// the output contract, every boundary node on the CAD.
+void ExpectStallUntangled(const std::string& file, const std::string& title)
 {
   const std::string step = DataPath("toy_block.step");
-  auto input = ReadMesh(std::string(HCS_TESTING_DATA_DIR) + "/stall/toy_block_s1_a1.2.msh", step);
+  auto input = ReadMesh(std::string(HCS_TESTING_DATA_DIR) + "/stall/" + file, step);
   ASSERT_TRUE(input);
   const OCCTReference reference(step);
   ASSERT_TRUE(reference.IsLoaded());
@@ -66,12 +65,11 @@ TEST(SmootherToyBlock, RandomizedStallIsUntangled)
   ASSERT_TRUE(run.Ok) << run.LastError;
   const QualitySummary before = Summarize(WithQuality(input));
   const QualitySummary after = Summarize(run.Grid);
-  PrintTableHeader("toy block randomized at 1.2 element sizes, seed 1");
+  PrintTableHeader(title);
   PrintTableRow("input", before);
   PrintTableRow("hierarchical", after, run.Seconds);
   EXPECT_GT(before.Inverted, 50);
   EXPECT_EQ(after.Inverted, 0);
-  // Independent of the certificate: Verdict-like corner Jacobians agree there is no fold left.
   EXPECT_EQ(CountInvertedByCornerJacobians(run.Grid), 0);
   EXPECT_GT(after.Minimum, 0.3);
   for (const std::string& violation : OutputContractViolations(input, run))
@@ -85,6 +83,16 @@ TEST(SmootherToyBlock, RandomizedStallIsUntangled)
   }
 }
 
+// A stall of issue 8 (Testing/Data/stall/README.md): the toy block randomized at 1.2 element
+// sizes. The smoother used to stop with 2 hexahedra inverted along an edge, positive at every
+// point its objective sampled; with the certificate's points in the objective of the cells the
+// certificate refuses (hcsCertificateRule.h), the block comes back untangled.
+TEST(SmootherToyBlock, RandomizedStallIsUntangled)
+{
+  ExpectStallUntangled(
+    "toy_block_s1_a1.2.msh", "toy block randomized at 1.2 element sizes, seed 1");
+}
+
 // A stall of issue 8 the sweeps cannot undo (Testing/Data/stall/README.md): the toy block
 // randomized at 1.2 element sizes, seed 4. The sweeps end after MaximumSweeps with 1 hexahedron
 // inverted on the top face, where the spline turns over within one element and a row of surface
@@ -92,29 +100,6 @@ TEST(SmootherToyBlock, RandomizedStallIsUntangled)
 // nodes around it by a convex-combination map and the sweeps resume: untangled.
 TEST(SmootherToyBlock, StallOfAReversedRowIsRescued)
 {
-  const std::string step = DataPath("toy_block.step");
-  auto input = ReadMesh(std::string(HCS_TESTING_DATA_DIR) + "/stall/toy_block_s4_a1.2.msh", step);
-  ASSERT_TRUE(input);
-  const OCCTReference reference(step);
-  ASSERT_TRUE(reference.IsLoaded());
-  const SmoothingRun run = Smooth(input, step, false);
-  ASSERT_TRUE(run.Ok) << run.LastError;
-  const QualitySummary before = Summarize(WithQuality(input));
-  const QualitySummary after = Summarize(run.Grid);
-  PrintTableHeader("toy block randomized at 1.2 element sizes, seed 4");
-  PrintTableRow("input", before);
-  PrintTableRow("hierarchical", after, run.Seconds);
-  EXPECT_GT(before.Inverted, 50);
-  EXPECT_EQ(after.Inverted, 0);
-  EXPECT_EQ(CountInvertedByCornerJacobians(run.Grid), 0);
-  EXPECT_GT(after.Minimum, 0.3);
-  for (const std::string& violation : OutputContractViolations(input, run))
-  {
-    ADD_FAILURE() << violation;
-  }
-  for (const std::string& violation :
-    CADPlacementViolations(reference, run.Grid, 1e-9 * reference.ModelSize(), false))
-  {
-    ADD_FAILURE() << violation;
-  }
+  ExpectStallUntangled(
+    "toy_block_s4_a1.2.msh", "toy block randomized at 1.2 element sizes, seed 4");
 }
