@@ -364,8 +364,15 @@ public:
   SmootherRun& operator=(const SmootherRun&) = delete;
 
   /// The mesh state, and the per-cell states and reference measures the next sweep uses.
+  /// With the active set only the cells around the nodes that moved are evaluated again
+  /// (MeshStateCache: the same state bit for bit, from fewer evaluations).
   MeshState Evaluate(bool withObjective)
   {
+    if (withObjective && StateCache_)
+    {
+      return EvaluateMeshState(
+        Mesh_, Topology_, Objective_, Arena_, Cells_, *StateCache_, Collectives_);
+    }
     return EvaluateMeshState(
       Mesh_, Topology_, Objective_, withObjective, Arena_, &Cells_, Collectives_);
   }
@@ -425,6 +432,7 @@ private:
   void SmoothColour(Stage stage, const std::vector<long long>& colour, bool parallel);
   void RefreshCopies(int stage, int colour);
   void FollowNode(long long n);
+  void NodeMoved(long long n);
   void FollowAllCells();
   void FollowCell(long long c);
   double VisitNode(long long n, Stage stage, const GeometryModel* geometry, int& rejected);
@@ -458,7 +466,11 @@ private:
   StageSchedule Stages_[3];
   long long VisitsPerSweep_ = 0;
   const SmootherOptions Options_;
-  CellStates Cells_;               ///< proved validity and quality of every cell
+  CellStates Cells_; ///< proved validity and quality of every cell
+  /// The terms of every cell of the last evaluation; with the active set only (a full sweep
+  /// moves nearly every node, hence changes nearly every cell).
+  std::optional<MeshStateCache> StateCache_;
+  double LastRelativeDelta_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> CellDeltas_; ///< automatic delta: per cell, fixed within a sweep
   std::vector<const ReferenceElement*> CellRules_; ///< objective rule per cell, fixed per sweep
   std::vector<double> PenaltyScales_; ///< untangling penalty per cell (0: none), fixed per sweep
@@ -544,6 +556,10 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   for (std::atomic<int>& last : LastMoved_)
   {
     last.store(0, std::memory_order_relaxed);
+  }
+  if (options.ActiveSetFraction > 0.0)
+  {
+    StateCache_.emplace(mesh.NumberOfCells());
   }
   Objective_.SetExponent(options.DistortionExponent);
   Newton_.MaximumIterations = options.NewtonIterationsPerVisit;
@@ -713,7 +729,7 @@ void SmootherRun::RefreshCopies(int stage, int colour)
     {
       StepGuard(Objective_, Topology_, Cells_, Rules_, n).Commit(point);
     }
-    FollowNode(n);
+    NodeMoved(n);
     const double dx = point[0] - before[3 * k];
     const double dy = point[1] - before[3 * k + 1];
     const double dz = point[2] - before[3 * k + 2];
@@ -741,6 +757,16 @@ void SmootherRun::FollowNode(long long n)
   for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
   {
     FollowCell(Topology_.NodeCells[static_cast<std::size_t>(k)]);
+  }
+}
+
+// Node n moved (or its copy took its owner's move): what is kept per cell around it follows.
+void SmootherRun::NodeMoved(long long n)
+{
+  FollowNode(n);
+  if (StateCache_)
+  {
+    StateCache_->MarkCellsOf(Topology_, n);
   }
 }
 
@@ -858,7 +884,7 @@ double SmootherRun::VisitNode(long long n,
       return -1.0;
     }
     const double displacement = MoveNode(n, stage, solved);
-    FollowNode(n);
+    NodeMoved(n);
     return displacement;
   }
   StepGuard guard(Objective_, Topology_, Cells_, Rules_, n);
@@ -888,7 +914,7 @@ double SmootherRun::VisitNode(long long n,
   }
   guard.Commit(solved.Position);
   const double displacement = MoveNode(n, stage, solved);
-  FollowNode(n);
+  NodeMoved(n);
   return displacement;
 }
 
@@ -964,6 +990,11 @@ double SmootherRun::ChooseDelta(const MeshState& state)
   }
   const double relative =
     AutomaticRelativeDelta(state.MinimumRelativeDeterminant, state.Inverted > 0);
+  if (StateCache_ && !(relative == LastRelativeDelta_))
+  {
+    StateCache_->Invalidate(); // every cell's objective has a new delta
+  }
+  LastRelativeDelta_ = relative;
   CellDeltas_.resize(Topology_.CellReferenceMeasure.size());
   for (std::size_t c = 0; c < CellDeltas_.size(); ++c)
   {
@@ -1066,6 +1097,10 @@ long long SmootherRun::Rescue(int rings)
   {
     FollowAllCells();
   }
+  if (StateCache_)
+  {
+    StateCache_->Invalidate();
+  }
   return report.MovedCurve + report.MovedSurface + report.MovedInterior;
 }
 
@@ -1084,6 +1119,10 @@ void SmootherRun::Restore(const Snapshot& snapshot)
   if (Objective_.JacobianCache() != nullptr || Objective_.CertificateCache() != nullptr)
   {
     FollowAllCells();
+  }
+  if (StateCache_)
+  {
+    StateCache_->Invalidate();
   }
 }
 

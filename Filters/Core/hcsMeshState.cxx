@@ -23,15 +23,64 @@ constexpr long long BlockSize = 1024;
 struct Partial
 {
   ExactSum Objective;
-  double MinimumDeterminant = std::numeric_limits<double>::infinity();
   double MinimumQuality = std::numeric_limits<double>::infinity();
   ExactSum SumQuality;
-  ExactSum SumMeasure;
   double MinimumRelativeDeterminant = std::numeric_limits<double>::infinity();
   long long Inverted = 0;
   long long Cells = 0;
 };
 
+// One cell's share of the mesh state.
+struct CellTerms
+{
+  bool Valid = false;
+  double Quality = 0.0;
+  /// Its minimum determinant over its reference measure, at most 0 when not proved valid.
+  double RelativeDeterminant = 0.0;
+  double Objective = 0.0;
+};
+
+CellTerms EvaluateCell(const SmoothingTopology& topology,
+  const LocalObjective& objective,
+  bool withObjective,
+  long long c)
+{
+  double X[MaximumElementCoordinates];
+  const ReferenceElement& ref = *topology.CellReference[static_cast<std::size_t>(c)];
+  objective.GatherCell(c, -1, nullptr, X);
+  const ElementQuality quality = EvaluateElementQuality(ref, X);
+  CellTerms terms;
+  terms.Valid = !quality.Inverted;
+  terms.Quality = quality.Quality;
+  // A cell not proved valid is folded somewhere (or undecided): its determinant's minimum
+  // over the cell is <= 0 even when every sample of the rule is positive (a fold between the
+  // samples). Counted at most 0, so that such a cell keeps the automatic delta of a tangled
+  // mesh (theory-smoother.md section 4) and its barrier finite.
+  const double relative =
+    quality.MinimumDeterminant / topology.CellReferenceMeasure[static_cast<std::size_t>(c)];
+  terms.RelativeDeterminant = quality.Inverted ? std::min(relative, 0.0) : relative;
+  if (withObjective)
+  {
+    terms.Objective = ElementObjective(ref, X, objective.CellDelta(c), objective.Exponent());
+  }
+  return terms;
+}
+
+void Accumulate(const CellTerms& terms, bool withObjective, Partial& p)
+{
+  ++p.Cells;
+  p.MinimumRelativeDeterminant = std::min(p.MinimumRelativeDeterminant, terms.RelativeDeterminant);
+  p.MinimumQuality = std::min(p.MinimumQuality, terms.Quality);
+  p.SumQuality.Add(terms.Quality);
+  p.Inverted += terms.Valid ? 0 : 1;
+  if (withObjective)
+  {
+    p.Objective += terms.Objective;
+  }
+}
+
+// Cells [first, end): evaluated, or, when `cache` is given and holds a cell's terms, read from
+// it (its validity and quality from `cells`).
 void EvaluateBlock(const SmoothingTopology& topology,
   const LocalObjective& objective,
   bool withObjective,
@@ -39,74 +88,72 @@ void EvaluateBlock(const SmoothingTopology& topology,
   long long first,
   long long end,
   Partial& p,
-  CellStates* cells)
+  CellStates* cells,
+  unsigned char* stale,
+  double* cachedObjective,
+  double* cachedRelative)
 {
-  double X[MaximumElementCoordinates];
   for (long long c = first; c < end; ++c)
   {
-    const ReferenceElement& ref = *topology.CellReference[static_cast<std::size_t>(c)];
-    objective.GatherCell(c, -1, nullptr, X);
-    const ElementQuality quality = EvaluateElementQuality(ref, X);
-    const double reference = topology.CellReferenceMeasure[static_cast<std::size_t>(c)];
-    if (cells != nullptr)
+    const auto i = static_cast<std::size_t>(c);
+    CellTerms terms;
+    if (stale == nullptr || stale[i] != 0)
     {
-      // Every cell the piece holds: the step guard of an owned node reads its ghost cells too.
-      const auto i = static_cast<std::size_t>(c);
-      cells->Valid[i] = quality.Inverted ? 0 : 1;
-      cells->Quality[i] = quality.Quality;
+      terms = EvaluateCell(topology, objective, withObjective, c);
+      if (cells != nullptr)
+      {
+        // Every cell the piece holds: the step guard of an owned node reads its ghost cells too.
+        cells->Valid[i] = terms.Valid ? 1 : 0;
+        cells->Quality[i] = terms.Quality;
+      }
+      if (stale != nullptr)
+      {
+        stale[i] = 0;
+        cachedObjective[i] = terms.Objective;
+        cachedRelative[i] = terms.RelativeDeterminant;
+      }
     }
-    if (piece && !piece->OwnsCell(c))
+    else
     {
-      continue; // its owner counts it
+      terms.Valid = cells->Valid[i] != 0;
+      terms.Quality = cells->Quality[i];
+      terms.Objective = cachedObjective[i];
+      terms.RelativeDeterminant = cachedRelative[i];
     }
-    ++p.Cells;
-    // A cell not proved valid is folded somewhere (or undecided): its determinant's minimum
-    // over the cell is <= 0 even when every sample of the rule is positive (a fold between the
-    // samples). Counted at most 0, so that such a cell keeps the automatic delta of a tangled
-    // mesh (theory-smoother.md section 4) and its barrier finite.
-    const double relative = quality.MinimumDeterminant / reference;
-    p.MinimumRelativeDeterminant =
-      std::min(p.MinimumRelativeDeterminant, quality.Inverted ? std::min(relative, 0.0) : relative);
-    p.MinimumDeterminant = std::min(p.MinimumDeterminant, quality.MinimumDeterminant);
-    p.MinimumQuality = std::min(p.MinimumQuality, quality.Quality);
-    p.SumQuality.Add(quality.Quality);
-    p.Inverted += quality.Inverted ? 1 : 0;
-    p.SumMeasure.Add(std::abs(ElementMeasure(ref, X)));
-    if (withObjective)
+    if (!piece || piece->OwnsCell(c))
     {
-      p.Objective += ElementObjective(ref, X, objective.CellDelta(c), objective.Exponent());
+      Accumulate(terms, withObjective, p); // a cell the piece does not own: its owner counts it
     }
   }
 }
-
-} // namespace
 
 // Merges the pieces' partial states into the whole mesh's (identity in a serial run).
 void MergePieces(const PieceCollectives& collectives, Partial& total)
 {
   collectives.Sum(total.Objective);
   collectives.Sum(total.SumQuality);
-  collectives.Sum(total.SumMeasure);
   std::int64_t counts[2] = { total.Inverted, total.Cells };
   collectives.SumIntegers(counts, 2);
   total.Inverted = counts[0];
   total.Cells = counts[1];
-  double minima[3] = {
-    total.MinimumDeterminant, total.MinimumQuality, total.MinimumRelativeDeterminant
-  };
-  collectives.Minimum(minima, 3);
-  total.MinimumDeterminant = minima[0];
-  total.MinimumQuality = minima[1];
-  total.MinimumRelativeDeterminant = minima[2];
+  double minima[2] = { total.MinimumQuality, total.MinimumRelativeDeterminant };
+  collectives.Minimum(minima, 2);
+  total.MinimumQuality = minima[0];
+  total.MinimumRelativeDeterminant = minima[1];
 }
 
-MeshState EvaluateMeshState(const SmoothingMesh& mesh,
+// Every cell in blocks of BlockSize (the same blocks for any thread count), the blocks' sums
+// merged exactly in block order, then over the pieces.
+MeshState Evaluate(const SmoothingMesh& mesh,
   const SmoothingTopology& topology,
   const LocalObjective& objective,
   bool withObjective,
   ThreadArena& arena,
   CellStates* cells,
-  const PieceCollectives& collectives)
+  const PieceCollectives& collectives,
+  unsigned char* stale,
+  double* cachedObjective,
+  double* cachedRelative)
 {
   if (cells != nullptr)
   {
@@ -130,17 +177,18 @@ MeshState EvaluateMeshState(const SmoothingMesh& mesh,
           b * BlockSize,
           std::min(count, (b + 1) * BlockSize),
           partials[static_cast<std::size_t>(b)],
-          cells);
+          cells,
+          stale,
+          cachedObjective,
+          cachedRelative);
       }
     });
   Partial total;
   for (const Partial& p : partials)
   {
     total.Objective.Add(p.Objective);
-    total.MinimumDeterminant = std::min(total.MinimumDeterminant, p.MinimumDeterminant);
     total.MinimumQuality = std::min(total.MinimumQuality, p.MinimumQuality);
     total.SumQuality.Add(p.SumQuality);
-    total.SumMeasure.Add(p.SumMeasure);
     total.MinimumRelativeDeterminant =
       std::min(total.MinimumRelativeDeterminant, p.MinimumRelativeDeterminant);
     total.Inverted += p.Inverted;
@@ -152,15 +200,47 @@ MeshState EvaluateMeshState(const SmoothingMesh& mesh,
   state.Inverted = total.Inverted;
   if (total.Cells > 0)
   {
-    const auto cellCount = static_cast<double>(total.Cells);
-    state.MinimumDeterminant = total.MinimumDeterminant;
     state.MinimumRelativeDeterminant = total.MinimumRelativeDeterminant;
     state.MinimumQuality = total.MinimumQuality;
-    state.MeanQuality = total.SumQuality.Value() / cellCount;
-    const double mean = total.SumMeasure.Value() / cellCount;
-    state.ReferenceDeterminant = mean > 0.0 ? mean : 1.0;
+    state.MeanQuality = total.SumQuality.Value() / static_cast<double>(total.Cells);
   }
   return state;
+}
+
+} // namespace
+
+MeshState EvaluateMeshState(const SmoothingMesh& mesh,
+  const SmoothingTopology& topology,
+  const LocalObjective& objective,
+  bool withObjective,
+  ThreadArena& arena,
+  CellStates* cells,
+  const PieceCollectives& collectives)
+{
+  return Evaluate(
+    mesh, topology, objective, withObjective, arena, cells, collectives, nullptr, nullptr, nullptr);
+}
+
+MeshState EvaluateMeshState(const SmoothingMesh& mesh,
+  const SmoothingTopology& topology,
+  const LocalObjective& objective,
+  ThreadArena& arena,
+  CellStates& cells,
+  MeshStateCache& cache,
+  const PieceCollectives& collectives)
+{
+  // A cell whose states were never written is stale (the cache starts so), hence `cells` is
+  // complete where it is read.
+  return Evaluate(mesh,
+    topology,
+    objective,
+    true,
+    arena,
+    &cells,
+    collectives,
+    cache.Stale_.data(),
+    cache.Objective_.data(),
+    cache.RelativeDeterminant_.data());
 }
 
 } // namespace hcs
