@@ -86,7 +86,12 @@ private:
   void RegisterEntities(long long cell, const LagrangeTopology& topology, const long long* nodes);
   void PlaceCurveEdges();
   std::string ChooseSurfaces();
-  int SurfaceOfFace(const Face& face, const std::vector<std::set<int>>& candidates) const;
+  int SurfaceOfFace(const Face& face,
+    const std::vector<std::set<int>>& candidates,
+    const std::map<int, std::set<int>>& curveSurfaces) const;
+  std::set<int> CornerCandidates(long long node,
+    const std::vector<std::set<int>>& candidates,
+    const std::map<int, std::set<int>>& curveSurfaces) const;
   bool SurfaceParameters(long long node, int surface, const double* guess, double uv[2]);
   void PlaceBoundaryFace(Face& face);
   void PlaceInteriorFace(const Face& face);
@@ -350,13 +355,39 @@ void Elevator::PlaceCurveEdges()
   }
 }
 
+// The surfaces a corner node of a boundary face may lie on: those of the faces around it whose
+// surface is known, and for a curve node every surface seen along its curve. The curve matters
+// where a surface is thin at the curve: a blade's tip cap meets the tip's closed curve in
+// triangles whose three corners are all on the curve (consecutive nodes at the curve's seam
+// vertex, where the curve turns fast), and no face around those corners has a surface node.
+std::set<int> Elevator::CornerCandidates(long long node,
+  const std::vector<std::set<int>>& candidates,
+  const std::map<int, std::set<int>>& curveSurfaces) const
+{
+  const auto n = static_cast<std::size_t>(node);
+  std::set<int> own = candidates[n];
+  if (Dimension_[n] == 1)
+  {
+    const auto along = curveSurfaces.find(Tag_[n]);
+    if (along != curveSurfaces.end())
+    {
+      own.insert(along->second.begin(), along->second.end());
+    }
+  }
+  return own;
+}
+
 // The surface of a boundary face: its surface nodes' tag; else the surface shared by the
-// candidates of all its corners (surfaces of the boundary faces around them), the nearest one
-// to the face's centre when several remain.
-int Elevator::SurfaceOfFace(const Face& face, const std::vector<std::set<int>>& candidates) const
+// candidates of its corners (CornerCandidates; vertex corners count only when no corner is on
+// a curve, since a vertex's own faces may all lie on one of the surfaces at the vertex), the
+// nearest one to the face's centre when several remain.
+int Elevator::SurfaceOfFace(const Face& face,
+  const std::vector<std::set<int>>& candidates,
+  const std::map<int, std::set<int>>& curveSurfaces) const
 {
   const int corners = ElementNodeCount(face.Family);
   std::map<int, int> votes;
+  bool curveCorner = false;
   for (int k = 0; k < corners; ++k)
   {
     const auto n = static_cast<std::size_t>(face.Nodes[static_cast<std::size_t>(k)]);
@@ -364,6 +395,7 @@ int Elevator::SurfaceOfFace(const Face& face, const std::vector<std::set<int>>& 
     {
       ++votes[Tag_[n]];
     }
+    curveCorner = curveCorner || Dimension_[n] == 1;
   }
   if (!votes.empty())
   {
@@ -375,8 +407,12 @@ int Elevator::SurfaceOfFace(const Face& face, const std::vector<std::set<int>>& 
   bool first = true;
   for (int k = 0; k < corners; ++k)
   {
-    const std::set<int>& own =
-      candidates[static_cast<std::size_t>(face.Nodes[static_cast<std::size_t>(k)])];
+    const long long node = face.Nodes[static_cast<std::size_t>(k)];
+    if (curveCorner && Dimension_[static_cast<std::size_t>(node)] != 1)
+    {
+      continue;
+    }
+    const std::set<int> own = CornerCandidates(node, candidates, curveSurfaces);
     if (first)
     {
       common = own;
@@ -427,6 +463,8 @@ std::string Elevator::ChooseSurfaces()
   // Candidate surfaces of each node: those of the boundary faces around it that have a surface
   // node (their surface is known from it).
   std::vector<std::set<int>> candidates(Points_.size());
+  // The surfaces met along each curve (by those faces).
+  std::map<int, std::set<int>> curveSurfaces;
   for (auto& [key, face] : Faces_)
   {
     if (face.VolumeCells >= 2)
@@ -445,8 +483,12 @@ std::string Elevator::ChooseSurfaces()
     {
       for (int k = 0; k < ElementNodeCount(face.Family); ++k)
       {
-        candidates[static_cast<std::size_t>(face.Nodes[static_cast<std::size_t>(k)])].insert(
-          face.Surface);
+        const auto n = static_cast<std::size_t>(face.Nodes[static_cast<std::size_t>(k)]);
+        candidates[n].insert(face.Surface);
+        if (Dimension_[n] == 1)
+        {
+          curveSurfaces[Tag_[n]].insert(face.Surface);
+        }
       }
     }
   }
@@ -456,7 +498,7 @@ std::string Elevator::ChooseSurfaces()
     {
       continue;
     }
-    face.Surface = SurfaceOfFace(face, candidates);
+    face.Surface = SurfaceOfFace(face, candidates, curveSurfaces);
     if (face.Surface == 0)
     {
       std::ostringstream message;

@@ -7,12 +7,14 @@
 //   t interpolated at the Lagrange points between the ends' parameters (a periodic curve's
 //   seam unwrapped), the node at curve(t), classified (1, curve, t);
 // - a face on the domain boundary (one volume cell uses it; every cell of a 2D mesh) lies on a
-//   CAD surface s (from its nodes' classification): the (u,v) of its corners (projected when a
-//   corner is a curve or vertex node; seams unwrapped against the first corner; at a pole the
-//   degenerate parameter taken from the other corners), interpolated at the Lagrange points,
-//   with the face's edges on curves entering through their nodes' (u,v), and the inside filled
-//   by the harmonic extension in parameter space (hcsHarmonicExtension.h); nodes at s(u,v),
-//   classified (2, s, (u,v)); its edges not on curves get (u,v) by linear interpolation;
+//   CAD surface s (its surface corners' tag; with none, the surface nearest its centre among
+//   those of the faces around its corners and, for curve corners, of the faces along their
+//   curves): the (u,v) of its corners (projected when a corner is a curve or vertex node;
+//   seams unwrapped against the first corner; at a pole the degenerate parameter taken from
+//   the other corners), interpolated at the Lagrange points, with the face's edges on curves
+//   entering through their nodes' (u,v), and the inside filled by the harmonic extension in
+//   parameter space (hcsHarmonicExtension.h); nodes at s(u,v), classified (2, s, (u,v)); its
+//   edges not on curves get (u,v) by linear interpolation;
 // - every other node (inside the domain): the straight position plus the harmonic extension of
 //   the displacement of its face's or cell's boundary nodes, classified (3, 0).
 // So boundary nodes are on the CAD to round-off, and the interior follows the curved boundary

@@ -249,6 +249,188 @@ TEST(DegreeElevation, HollowCylinderNodesLieOnTheirEntitiesAcrossTheSeams)
   }
 }
 
+// ---- a cap whose triangle at the seam vertex has its three corners on the closed curve -------
+
+// A solid cylinder r <= 1, 0 <= z <= 1 whose side is periodic with its seam at angle 0: vertices
+// (1, 0, 0) and (1, 0, 1); curves 1-2 the bottom and top circles (closed, seamed at those
+// vertices), 3 the seam line; surfaces 1 the side (u = angle, v = z), 2-3 the bottom and top
+// discs ((u, v) = (x, y), trimmed to r <= 1).
+AnalyticModel SolidCylinderModel()
+{
+  AnalyticModel model;
+  model.Size = 3.0;
+  model.Vertices = { { 1, 0, 0 }, { 1, 0, 1 } };
+  model.Curves.push_back(hcs_test::MakeCircle({ 0, 0, 0 }, 1.0));
+  model.Curves.push_back(hcs_test::MakeCircle({ 0, 0, 1 }, 1.0));
+  model.Curves.push_back(hcs_test::MakeLine({ 1, 0, 0 }, { 1, 0, 1 }));
+  model.Surfaces.push_back(hcs_test::MakeCylinder(1.0, 0.0, 1.0));
+  model.Surfaces.back().Project = [](const double* x, double& u, double& v)
+  {
+    u = std::atan2(x[1], x[0]);
+    u = u < 0 ? u + 2 * M_PI : u;
+    v = std::min(1.0, std::max(0.0, x[2]));
+    return true;
+  };
+  for (const double z : { 0.0, 1.0 })
+  {
+    model.Surfaces.push_back(
+      hcs_test::MakePlane({ 0, 0, z }, { 1, 0, 0 }, { 0, 1, 0 }, -1.0, 1.0, -1.0, 1.0));
+    model.Surfaces.back().Contains = [](double u, double v)
+    { return std::hypot(u, v) <= 1 + 1e-12; };
+    model.Surfaces.back().Project = [](const double* x, double& u, double& v)
+    {
+      const double r = std::max(1.0, std::hypot(x[0], x[1]));
+      u = x[0] / r;
+      v = x[1] / r;
+      return true;
+    };
+  }
+  return model;
+}
+
+// Two layers of wedges over a cap of 8 circle nodes (angle 2 pi j / 8, j = 0 at the seam), as a
+// mesher leaves a cap that is thin next to its seam vertex: the ear (7, 0, 1) at the vertex and
+// the triangles (6, 7, 1) and (6, 1, 2), all with their three corners on the circle, and a fan
+// from an inside node over the nodes 2 to 6. No cap face around the nodes 7, 0 and 1 has a
+// surface node, so the cap is known there only from its faces further along the circle.
+hcs::SmoothingMesh SeamEarCylinderMesh()
+{
+  hcs::SmoothingMesh mesh;
+  const int ring = 8;
+  auto node = [&](int level, int j) { return static_cast<long long>(level * (ring + 1) + j); };
+  for (int level = 0; level < 3; ++level)
+  {
+    const double z = 0.5 * level;
+    const bool cap = level != 1;
+    for (int j = 0; j <= ring; ++j)
+    {
+      const double angle = 2 * M_PI * j / ring;
+      const bool middle = j == ring;
+      const Vec3 x = middle ? Vec3{ -0.4, 0, z } : Vec3{ std::cos(angle), std::sin(angle), z };
+      mesh.Points.insert(mesh.Points.end(), x.begin(), x.end());
+      int dimension = 3, tag = 1;
+      double a = 0.0, b = 0.0;
+      if (middle)
+      {
+        dimension = cap ? 2 : 3;
+        tag = cap ? 2 + level / 2 : 1;
+        a = cap ? x[0] : 0.0;
+        b = cap ? x[1] : 0.0;
+      }
+      else if (j == 0)
+      {
+        dimension = cap ? 0 : 1;
+        tag = cap ? 1 + level / 2 : 3;
+        a = cap ? 0.0 : z;
+      }
+      else
+      {
+        dimension = cap ? 1 : 2;
+        tag = cap ? 1 + level / 2 : 1;
+        a = angle;
+        b = cap ? 0.0 : z;
+      }
+      mesh.NodeDimension.push_back(dimension);
+      mesh.NodeTag.push_back(tag);
+      mesh.NodeParameters.insert(mesh.NodeParameters.end(), { a, b });
+    }
+  }
+  // Cap triangles, counter-clockwise seen from +z: three with their corners on the circle, the
+  // fan from the off-centre node over the nodes 2 to 6.
+  std::vector<std::array<int, 3>> triangles = { { 7, 0, 1 }, { 6, 7, 1 }, { 6, 1, 2 } };
+  for (int j = 2; j < 6; ++j)
+  {
+    triangles.push_back({ ring, j, j + 1 });
+  }
+  triangles.push_back({ ring, 6, 2 });
+  mesh.CellOffsets.push_back(0);
+  for (int level = 0; level < 2; ++level)
+  {
+    for (const auto& t : triangles)
+    {
+      for (int side = 0; side < 2; ++side)
+      {
+        for (const int j : t)
+        {
+          mesh.CellConnectivity.push_back(node(level + side, j));
+        }
+      }
+      mesh.CellOffsets.push_back(static_cast<long long>(mesh.CellConnectivity.size()));
+      mesh.CellTypes.push_back(ElementType::Wedge);
+    }
+  }
+  return mesh;
+}
+
+// The chords (7, 1), (6, 1), (6, 2) cross the cap through its inside: their new nodes and those
+// inside the three triangles belong to the cap's disc (straight on the chords: the disc's (u, v)
+// is affine), not to the side cylinder, whose parameters between the corners run along the
+// circle (the middle node of (7, 1) would land on the seam vertex itself and fold the ear).
+TEST(DegreeElevation, CapTriangleWithAllCornersOnTheClosedCurveStaysOnTheCap)
+{
+  const AnalyticModel model = SolidCylinderModel();
+  const hcs::SmoothingMesh linear = SeamEarCylinderMesh();
+  ASSERT_EQ(hcs::EvaluateMeshQuality(View(linear)).Overall.Inverted, 0);
+  for (long long n = 0; n < linear.NumberOfNodes(); ++n)
+  {
+    ASSERT_LT(ClassificationError(model, linear, n), 1e-12) << "input node " << n;
+  }
+  for (int p = 2; p <= 4; ++p)
+  {
+    SCOPED_TRACE("order " + std::to_string(p));
+    hcs::DegreeElevationOptions options;
+    options.Order = p;
+    const hcs::DegreeElevationResult result = hcs::ElevateDegree(linear, model, options);
+    ASSERT_TRUE(result.Message.empty()) << result.Message;
+    const hcs::SmoothingMesh& mesh = result.Mesh;
+    long long onCapChords = 0;
+    for (long long n = linear.NumberOfNodes(); n < mesh.NumberOfNodes(); ++n)
+    {
+      EXPECT_LT(ClassificationError(model, mesh, n), 1e-12) << "node " << n;
+      // The nodes hosted by a chord or inside a triangle of the bottom (nodes 0-8) or the top
+      // cap (18-26) whose source vertices are all on the circle: not on a circle edge (two
+      // consecutive circle nodes).
+      const long long first = result.SourceOffsets[n];
+      const long long count = result.SourceOffsets[n + 1] - first;
+      const long long level = result.SourceNodes[first] / 9;
+      bool onCap = level != 1;
+      for (long long k = first; k < first + count; ++k)
+      {
+        onCap = onCap && result.SourceNodes[k] / 9 == level && result.SourceNodes[k] % 9 != 8;
+      }
+      const long long gap =
+        count == 2 ? std::abs(result.SourceNodes[first] % 9 - result.SourceNodes[first + 1] % 9)
+                   : 0;
+      if (!onCap || gap == 1 || gap == 7)
+      {
+        continue;
+      }
+      ++onCapChords;
+      EXPECT_EQ(mesh.NodeDimension[n], 2) << "node " << n;
+      EXPECT_EQ(mesh.NodeTag[n], level == 0 ? 2 : 3) << "node " << n;
+      const double* x = mesh.Points.data() + 3 * n;
+      EXPECT_NEAR(x[2], 0.5 * level, 1e-12) << "node " << n;
+      EXPECT_LT(std::hypot(x[0], x[1]), 1.0) << "node " << n;
+      if (count == 2)
+      {
+        // On the chord: the straight position.
+        const Vec3 straight = StraightPosition(result, linear, n);
+        EXPECT_LT(Distance(straight.data(), x), 1e-12) << "node " << n;
+      }
+    }
+    // Per cap: the three chords' p - 1 nodes, the three triangles' (p - 1)(p - 2) / 2 inside.
+    EXPECT_EQ(onCapChords, 2 * 3 * ((p - 1) + (p - 1) * (p - 2) / 2));
+    // Valid at p = 2. At the seam vertex the ear's two circle edges leave at nearly 180
+    // degrees; with their nodes at equispaced angles, the order-p interpolant of a 45-degree arc
+    // leaves its end turned 0.81 degrees inwards at p = 2 but 0.24 and 0.005 degrees outwards
+    // at p = 3 and 4, so the ear folds there (theory-high-order.md, section 7).
+    if (p == 2)
+    {
+      EXPECT_EQ(hcs::EvaluateMeshQuality(View(mesh)).Overall.Inverted, 0);
+    }
+  }
+}
+
 // ---- triangles on a sphere through both poles and across the seam ----------------------------
 
 TEST(DegreeElevation, SphereTrianglesStayOnTheSphereAtPolesAndSeam)
