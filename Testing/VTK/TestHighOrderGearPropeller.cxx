@@ -101,3 +101,14 @@ TEST(HighOrderGearPropeller, RandomizedGearAtOrderTwo)
 {
   CheckQuadraticPipeline("gear_half_randomized.msh", "gear_half.step");
 }
+
+// The propeller's 107,871 tetrahedra, 10-node tetrahedra after the elevation, on the twisted
+// B-spline blades, their planar tip caps and the hub. The blade's trailing edge is the seam of
+// its side surface and turns faster than the mesh resolves: the elevated mesh folds there (92
+// cells) and the curved smoothing untangles it. The tip caps meet the tip's closed curve in
+// triangles with all three corners on the curve, at its seam vertex (the elevation's
+// CornerCandidates, hcsDegreeElevation.cxx).
+TEST(HighOrderGearPropeller, PropellerAtOrderTwo)
+{
+  CheckQuadraticPipeline("propeller.msh", "propeller.step");
+}
