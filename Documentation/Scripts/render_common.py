@@ -1,7 +1,7 @@
 """What the picture scripts of Documentation/Scripts share: the plugin of a build loaded into
 ParaView, the paths, a white 900x600 view, scalar bars in black, the colours of Quality, the
-gear's camera, the save. Imported by render_pictures.py, render_ranks.py and
-render_high_order.py (run with pvpython or pvbatch)."""
+gear's camera, the save. Imported by render_pictures.py, render_ranks.py,
+render_high_order.py and render_propeller_p2.py (run with pvpython or pvbatch)."""
 import os
 import sys
 
