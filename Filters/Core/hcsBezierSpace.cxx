@@ -13,6 +13,10 @@ namespace hcs
 namespace
 {
 
+// Segment factors up to this degree are split in a local array (an order-6 hexahedron's det J
+// has degree 17 per direction).
+constexpr int MaximumSegmentDegree = 31;
+
 double Factorial(int n)
 {
   double f = 1.0;
@@ -246,6 +250,10 @@ BezierSpace::BezierSpace(const std::vector<SimplexFactor>& factors)
     }
     IsVertex_[static_cast<std::size_t>(k)] = vertex ? 1 : 0;
     vertices += vertex ? 1 : 0;
+    if (vertex)
+    {
+      Vertices_.push_back(k);
+    }
   }
   SamplesAreCoefficients_ = Count_ == 1 || vertices == Count_;
 }
@@ -258,6 +266,29 @@ void BezierSpace::ApplyAlongFactor(int f,
   const int n = Factors_[static_cast<std::size_t>(f)].Count;
   const int stride = Strides_[static_cast<std::size_t>(f)];
   const int block = stride * n;
+  if (stride > 1)
+  {
+    // Rows of `stride` consecutive doubles: y_r = sum_c M(r, c) x_c row by row, the inner loop
+    // contiguous (vectorised), instead of one strided fiber at a time.
+    for (int outer = 0; outer < Count_; outer += block)
+    {
+      for (int r = 0; r < n; ++r)
+      {
+        double* row = y + outer + r * stride;
+        std::fill(row, row + stride, 0.0);
+        for (int c = 0; c < n; ++c)
+        {
+          const double m = M[static_cast<std::size_t>(r * n + c)];
+          const double* source = x + outer + c * stride;
+          for (int inner = 0; inner < stride; ++inner)
+          {
+            row[inner] += m * source[inner];
+          }
+        }
+      }
+    }
+    return;
+  }
   for (int outer = 0; outer < Count_; outer += block)
   {
     for (int inner = 0; inner < stride; ++inner)
@@ -300,6 +331,79 @@ void BezierSpace::ChildCoefficients(int f,
   const FactorData& factor = Factors_[static_cast<std::size_t>(f)];
   ApplyAlongFactor(
     f, factor.Childs[static_cast<std::size_t>(child)], coefficients, childCoefficients);
+}
+
+void BezierSpace::SplitFactor(int f,
+  const double* coefficients,
+  double* children,
+  double* scratch) const
+{
+  const FactorData& factor = Factors_[static_cast<std::size_t>(f)];
+  if (factor.Shape.Dimension != 1)
+  {
+    for (int child = 0; child < factor.NumberOfChildren; ++child)
+    {
+      ApplyAlongFactor(f,
+        factor.Childs[static_cast<std::size_t>(child)],
+        coefficients,
+        children + static_cast<std::size_t>(child) * static_cast<std::size_t>(Count_));
+    }
+    return;
+  }
+  // de Casteljau at 1/2 along axis f, all fibers of a block together (the inner index runs
+  // over `stride` consecutive doubles): after round r, work[0] is the r-th coefficient of the
+  // left half and work[n - r] the (n - r)-th of the right half.
+  const int n = factor.Shape.Degree;
+  const int stride = Strides_[static_cast<std::size_t>(f)];
+  const int block = stride * (n + 1);
+  double* left = children;
+  double* right = children + Count_;
+  if (stride == 1)
+  {
+    // Contiguous fibers: one at a time in a small local array.
+    double w[MaximumSegmentDegree + 1];
+    if (n <= MaximumSegmentDegree)
+    {
+      for (int outer = 0; outer < Count_; outer += block)
+      {
+        std::copy(coefficients + outer, coefficients + outer + block, w);
+        left[outer] = w[0];
+        right[outer + n] = w[n];
+        for (int r = 1; r <= n; ++r)
+        {
+          for (int i = 0; i <= n - r; ++i)
+          {
+            w[i] = 0.5 * (w[i] + w[i + 1]);
+          }
+          left[outer + r] = w[0];
+          right[outer + n - r] = w[n - r];
+        }
+      }
+      return;
+    }
+  }
+  for (int outer = 0; outer < Count_; outer += block)
+  {
+    double* work = scratch + outer;
+    std::copy(coefficients + outer, coefficients + outer + block, work);
+    std::copy(work, work + stride, left + outer);
+    std::copy(work + n * stride, work + block, right + outer + n * stride);
+    for (int r = 1; r <= n; ++r)
+    {
+      for (int i = 0; i <= n - r; ++i)
+      {
+        double* a = work + i * stride;
+        const double* b = a + stride;
+        for (int inner = 0; inner < stride; ++inner)
+        {
+          a[inner] = 0.5 * (a[inner] + b[inner]);
+        }
+      }
+      std::copy(work, work + stride, left + outer + r * stride);
+      std::copy(
+        work + (n - r) * stride, work + (n - r + 1) * stride, right + outer + (n - r) * stride);
+    }
+  }
 }
 
 void BezierSpace::ChildPoint(int f, int child, const double* childPoint, double* parentPoint) const

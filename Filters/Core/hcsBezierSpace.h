@@ -83,6 +83,17 @@ public:
     const double* coefficients,
     double* childCoefficients) const;
 
+  /// Coefficients of every child of factor f at once, child after child (NumberOfChildren(f)
+  /// blocks of NumberOfCoefficients() doubles): ChildCoefficients() for each child, but a
+  /// segment factor is split by de Casteljau's algorithm at 1/2, both halves in one pass
+  /// (n(n+1)/2 averages per fiber of degree n instead of 2(n+1)^2 multiply-adds; the adaptive
+  /// subdivision of the certificate spends most of its time here). scratch: at least
+  /// NumberOfCoefficients() doubles. The arrays may not alias.
+  void SplitFactor(int f, const double* coefficients, double* children, double* scratch) const;
+
+  /// The indices of the coefficients that are values at the domain's vertices (IsVertex()).
+  const std::vector<int>& Vertices() const { return Vertices_; }
+
   /// The point of the parent domain (Cartesian) of the point `childPoint` of child `child` of
   /// factor f (both Dimension doubles): ChildCoefficients() describe p at parent(childPoint).
   void ChildPoint(int f, int child, const double* childPoint, double* parentPoint) const;
@@ -111,6 +122,7 @@ private:
   std::vector<int> Strides_;
   std::vector<double> Points_;
   std::vector<unsigned char> IsVertex_;
+  std::vector<int> Vertices_;
   bool SamplesAreCoefficients_ = false;
   double Amplification_ = 1.0;
 };

@@ -247,7 +247,9 @@ JacobianCertificate CellCertificateCache::Certify(long long c,
   const ValidityOptions& options) const
 {
   const JacobianValidity& validity = *CellTables(c).Validity;
-  std::vector<double> samples(static_cast<std::size_t>(validity.NumberOfSamples()));
+  // Per thread and reused: the guard certifies the cells around a node on every trial.
+  thread_local std::vector<double> samples;
+  samples.resize(static_cast<std::size_t>(validity.NumberOfSamples()));
   Samples(c, a, y, coordinates, samples.data());
   return validity.CertifySamples(samples.data(), options);
 }

@@ -38,14 +38,24 @@ struct Pending
   std::size_t Offset; // into the coefficient pool
 };
 
+// Four independent minima: one running minimum is a chain of dependent comparisons, and the
+// subdivision of an order-4 hexahedron takes the minimum of 1728 coefficients per child.
 double Minimum(const double* values, int n)
 {
-  double m = Infinity;
-  for (int k = 0; k < n; ++k)
+  double m[4] = { Infinity, Infinity, Infinity, Infinity };
+  int k = 0;
+  for (; k + 4 <= n; k += 4)
   {
-    m = std::min(m, values[k]);
+    for (int j = 0; j < 4; ++j)
+    {
+      m[j] = std::min(m[j], values[k + j]);
+    }
   }
-  return m;
+  for (; k < n; ++k)
+  {
+    m[0] = std::min(m[0], values[k]);
+  }
+  return std::min(std::min(m[0], m[1]), std::min(m[2], m[3]));
 }
 
 } // namespace
@@ -214,9 +224,9 @@ JacobianCertificate JacobianValidity::CertifySamples(const double* samples,
     result.LowerBound = lowest;
     return result;
   }
-  // Rare: the pool of subdomain coefficients lives on the heap (it only grows; it is small).
+  // The pool of pending subdomains' coefficients, a stack (each step replaces its top block by
+  // the children still open).
   std::vector<double> pool(coefficients, coefficients + n);
-
   return Subdivide(pool, margin, options, result);
 }
 
@@ -237,6 +247,8 @@ JacobianCertificate JacobianValidity::Subdivide(std::vector<double>& pool,
     largest = std::max(largest, Space_.NumberOfChildren(f));
   }
   std::vector<double> candidates(static_cast<std::size_t>(factors * largest * n));
+  std::vector<double> minima(static_cast<std::size_t>(factors * largest));
+  std::vector<double> scratch(static_cast<std::size_t>(n));
   std::vector<Pending> stack{ { 0, 0 } };
   std::vector<std::pair<double, int>> order;
   double lower = Infinity; // over the proved leaves and the ones given up
@@ -256,24 +268,26 @@ JacobianCertificate JacobianValidity::Subdivide(std::vector<double>& pool,
     double bestBound = -Infinity;
     for (int f = 0; f < factors; ++f)
     {
+      double* split = candidates.data() + static_cast<std::size_t>(f * largest * n);
+      Space_.SplitFactor(f, pool.data() + top.Offset, split, scratch.data());
       double bound = Infinity;
       for (int child = 0; child < Space_.NumberOfChildren(f); ++child)
       {
-        double* c = candidates.data() + static_cast<std::size_t>((f * largest + child) * n);
-        Space_.ChildCoefficients(f, child, pool.data() + top.Offset, c);
+        const double* c = split + static_cast<std::size_t>(child * n);
         ++result.Subdomains;
-        for (int k = 0; k < n; ++k)
+        for (const int k : Space_.Vertices())
         {
-          result.MinimumValue =
-            Space_.IsVertex(k) ? std::min(result.MinimumValue, c[k]) : result.MinimumValue;
+          result.MinimumValue = std::min(result.MinimumValue, c[k]);
         }
+        const double m = Minimum(c, n);
+        minima[static_cast<std::size_t>(f * largest + child)] = m;
         if (!(result.MinimumValue > 0.0))
         {
           result.Verdict = JacobianVerdict::Inverted;
-          result.LowerBound = std::min(lower, Minimum(c, n));
+          result.LowerBound = std::min(lower, m);
           return result;
         }
-        bound = std::min(bound, Minimum(c, n));
+        bound = std::min(bound, m);
       }
       if (bound > bestBound)
       {
@@ -284,8 +298,7 @@ JacobianCertificate JacobianValidity::Subdivide(std::vector<double>& pool,
     order.clear();
     for (int child = 0; child < Space_.NumberOfChildren(best); ++child)
     {
-      const double* c = candidates.data() + static_cast<std::size_t>((best * largest + child) * n);
-      const double m = Minimum(c, n);
+      const double m = minima[static_cast<std::size_t>(best * largest + child)];
       if (m > margin)
       {
         lower = std::min(lower, m);
@@ -296,6 +309,8 @@ JacobianCertificate JacobianValidity::Subdivide(std::vector<double>& pool,
     // Largest bound pushed first: the smallest is examined next.
     std::sort(
       order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    // The top was the last block of the pool (a stack): its children take its place.
+    pool.resize(top.Offset);
     for (const auto& entry : order)
     {
       const double* c =

@@ -264,6 +264,45 @@ TEST(BezierSpace, ChildCoefficientsDescribeThePolynomialOnTheChild)
   }
 }
 
+// SplitFactor (de Casteljau for segments, all children at once) gives ChildCoefficients (the
+// precomputed restriction matrices) child by child, up to rounding (the matrices of degree 11
+// come from an inverted Bernstein-Vandermonde matrix and carry about 1e-12 of it; de Casteljau
+// averages do not).
+TEST(BezierSpace, SplitFactorGivesEveryChildsCoefficients)
+{
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<std::vector<SimplexFactor>> spaces = TestSpaces();
+  spaces.push_back({ { 1, 11 }, { 1, 11 }, { 1, 11 } }); // an order-4 hexahedron's det J
+  spaces.push_back({ { 2, 10 }, { 1, 11 } });            // an order-4 wedge's
+  for (const auto& factors : spaces)
+  {
+    const BezierSpace space(factors);
+    const int n = space.NumberOfCoefficients();
+    std::vector<double> c(static_cast<std::size_t>(n)), child(c.size()), scratch(c.size());
+    for (double& v : c)
+    {
+      v = uniform(rng);
+    }
+    for (int f = 0; f < space.NumberOfFactors(); ++f)
+    {
+      std::vector<double> children(static_cast<std::size_t>(n * space.NumberOfChildren(f)));
+      space.SplitFactor(f, c.data(), children.data(), scratch.data());
+      for (int k = 0; k < space.NumberOfChildren(f); ++k)
+      {
+        space.ChildCoefficients(f, k, c.data(), child.data());
+        for (int m = 0; m < n; ++m)
+        {
+          ASSERT_NEAR(children[static_cast<std::size_t>(k * n + m)],
+            child[static_cast<std::size_t>(m)],
+            1e-10)
+            << "factor " << f << " child " << k << " coefficient " << m;
+        }
+      }
+    }
+  }
+}
+
 // The convex-hull property: the smallest coefficient bounds the polynomial from below, and the
 // bounds of the children are at least as tight.
 TEST(BezierSpace, CoefficientsBoundThePolynomialAndSubdivisionTightensTheBound)
