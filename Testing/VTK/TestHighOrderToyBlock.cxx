@@ -9,10 +9,14 @@
 // these do not reach (0 inverted at order 4; theory-high-order.md, section 7) is printed, not
 // asserted.
 #include "hcsHighOrderTestUtilities.h"
+#include "hcsJacobianValidity.h"
 
 #include <gtest/gtest.h>
+#include <vtkCellType.h>
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -49,6 +53,56 @@ void ExpectOnTheCAD(const OCCTReference& reference, vtkUnstructuredGrid* grid, c
     position.Maximum[1],
     position.Maximum[2],
     reference.ModelSize());
+}
+
+/// The cells the certificate does not prove valid, split by why: a negative det J at a lattice
+/// point of the certificate (truly inverted) or undecided within its subdivision budget. Lagrange
+/// hexahedra only (every cell of these meshes). Computed from the points here, independently of
+/// the quality filter's Inverted array.
+struct InvertedCells
+{
+  long long AtSamples = 0;
+  long long Undecided = 0;
+  long long Hexahedra = 0;
+};
+
+InvertedCells CountInverted(vtkUnstructuredGrid* grid)
+{
+  InvertedCells counts;
+  std::vector<double> X;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    vtkIdType count = 0;
+    const vtkIdType* ids = nullptr;
+    grid->GetCellPoints(c, count, ids);
+    const int p = static_cast<int>(std::lround(std::cbrt(static_cast<double>(count)))) - 1;
+    if (grid->GetCellType(c) != VTK_LAGRANGE_HEXAHEDRON || (p + 1) * (p + 1) * (p + 1) != count)
+    {
+      continue;
+    }
+    ++counts.Hexahedra;
+    X.resize(static_cast<std::size_t>(3 * count));
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      grid->GetPoint(ids[i], X.data() + 3 * i);
+    }
+    const hcs::JacobianVerdict verdict =
+      hcs::JacobianValidity::Get(hcs::ElementType::Hexahedron, p).Certify(X.data()).Verdict;
+    counts.AtSamples += verdict == hcs::JacobianVerdict::Inverted ? 1 : 0;
+    counts.Undecided += verdict == hcs::JacobianVerdict::Undecided ? 1 : 0;
+  }
+  return counts;
+}
+
+void PrintInverted(const char* what, const InvertedCells& counts)
+{
+  std::printf("%s: %lld of %lld hexahedra not proved valid: %lld with a negative det J at a "
+              "certificate lattice point, %lld undecided\n",
+    what,
+    counts.AtSamples + counts.Undecided,
+    counts.Hexahedra,
+    counts.AtSamples,
+    counts.Undecided);
 }
 
 /// Checks a high-order smoothing run of `input`: nodes on the CAD, CAD vertices fixed, the
@@ -100,6 +154,10 @@ TEST(HighOrderToyBlock, Table2AnalogueOnTheToyBlock)
   PrintTableRow("linear, smoothed", smoothed, linear.Seconds);
   PrintTableRow("order 4, from the smoothed mesh", raised);
   PrintTableRow("order 4, high-order smoother", final, curved.Seconds);
+  const InvertedCells raisedCells = CountInverted(elevated);
+  const InvertedCells finalCells = CountInverted(curved.Grid);
+  PrintInverted("order 4, from the smoothed mesh", raisedCells);
+  PrintInverted("order 4, high-order smoother", finalCells);
 
   ASSERT_TRUE(original.Valid && smoothed.Valid && raised.Valid && final.Valid);
   EXPECT_EQ(original.Count, 104);
@@ -111,6 +169,10 @@ TEST(HighOrderToyBlock, Table2AnalogueOnTheToyBlock)
   EXPECT_GT(raised.Inverted, 0) << "the overhanging spline folds the elevated mesh";
   EXPECT_LT(final.Inverted, raised.Inverted);
   EXPECT_GT(final.Mean, raised.Mean);
+  // The quality filter's Inverted is the certificate's "not proved valid".
+  EXPECT_EQ(raisedCells.Hexahedra, 104);
+  EXPECT_EQ(raisedCells.AtSamples + raisedCells.Undecided, raised.Inverted);
+  EXPECT_EQ(finalCells.AtSamples + finalCells.Undecided, final.Inverted);
 }
 
 TEST(HighOrderToyBlock, GmshOrderFourMeshKeepsTheGuardsPromiseAndImproves)
@@ -127,6 +189,12 @@ TEST(HighOrderToyBlock, GmshOrderFourMeshKeepsTheGuardsPromiseAndImproves)
   PrintTableHeader("gmsh's order-4 toy block (toy_block_p4.msh)");
   PrintTableRow("input", original);
   PrintTableRow("high-order smoother", final, run.Seconds);
+  const InvertedCells originalCells = CountInverted(input);
+  const InvertedCells finalCells = CountInverted(run.Grid);
+  PrintInverted("gmsh's order 4 input", originalCells);
+  PrintInverted("high-order smoother", finalCells);
+  EXPECT_EQ(originalCells.AtSamples + originalCells.Undecided, original.Inverted);
+  EXPECT_EQ(finalCells.AtSamples + finalCells.Undecided, final.Inverted);
   ASSERT_TRUE(original.Valid && final.Valid);
   // Not untangled (16 -> 16 in 20 sweeps on main a545e79 with the penalty after a stall;
   // theory-high-order.md, section 7): the count never grows and the mean rises.
