@@ -57,7 +57,8 @@ options:
   --tolerance X         stop when max displacement / local size < X (default 1e-2)
   --max-sweeps N        at most N sweeps (default 100)
   --active-set X        revisit only nodes whose neighbourhood moved more than X * tolerance
-                        (default 0: every node in every sweep; 1 saves visits; the last sweep is full)
+                        (default 0: every node in every sweep; 1 saves visits; the last sweep is
+                        full but for the nodes settled on an unchanged neighbourhood)
   --exponent P          power of the element objective, |distortion - 1|^P / P, in [2, 64]
                         (default 2, the paper's; higher: better minimum, slightly lower mean)
   --delta X             fixed regularization delta (default: automatic)

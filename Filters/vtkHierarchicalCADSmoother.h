@@ -26,8 +26,9 @@
  * double-precision points.
  * Output port 1: a vtkTable with the convergence history, one row per sweep (row 0 = the input):
  * Sweep, Objective, Delta, MaximumDisplacement, MinimumQuality, MeanQuality, InvertedCount,
- * NodeVisits, MovedNodes, Seconds, Untangled, RejectedSteps, FullSweep (1: every node visited,
- * 0: an active-set sweep), the wall seconds of the stages, CurveSeconds, SurfaceSeconds,
+ * NodeVisits, MovedNodes, Seconds, Untangled, RejectedSteps, FullSweep (1: a sweep that may end
+ * the run, which visits every node, with the active set every node not settled; 0: an
+ * active-set sweep), the wall seconds of the stages, CurveSeconds, SurfaceSeconds,
  * VolumeSeconds, EvaluationSeconds, ExchangeSeconds (distributed runs: the sweep's wall time in
  * the exchanges between ranks, the largest over the ranks) and ExchangeValues (distributed runs:
  * doubles the ranks sent each other in the sweep, summed). The input is never modified.
@@ -109,9 +110,11 @@ public:
   ///@{
   /// Active set: after the first sweep, a node is visited only when a node sharing a cell with
   /// it moved by more than ActiveSetFraction x Tolerance (relative to its local size) since its
-  /// last visit. The stopping rule is unchanged (the last sweep visits every node). 0 (default)
-  /// visits every node in every sweep, as the paper's Algorithm 1; 1 saves 10 to 45 % of the
-  /// visits at a quality within 0.002 (Documentation/performance.md).
+  /// last visit. The run still ends only after a full sweep that moves no node by the Tolerance;
+  /// with the active set a full sweep skips the nodes settled by their last visit whose
+  /// neighbours moved by less than a quarter of the Tolerance since (hcs::SmootherOptions). 0
+  /// (default) visits every node in every sweep, as the paper's Algorithm 1; 1 saves 12 to 57 % of
+  /// the visits at a quality within 0.002 (Documentation/performance.md).
   vtkSetClampMacro(ActiveSetFraction, double, 0.0, 1.0);
   vtkGetMacro(ActiveSetFraction, double);
   ///@}

@@ -133,9 +133,11 @@
         <DoubleRangeDomain name="range" min="0" max="1"/>
         <Documentation>After the first sweep, visit a node only when a node sharing a cell with it
           moved by more than this fraction of the Tolerance (relative to its local size) since its
-          last visit. The stopping rule is unchanged: the last sweep visits every node. 0 (the
-          default) visits every node in every sweep (the paper's Algorithm 1); 1 saves 10 to 45 %
-          of the visits for a quality within 0.002.</Documentation>
+          last visit. The run still ends only after a full sweep that moves no node by the
+          Tolerance; with the active set a full sweep skips the nodes that their last visit
+          settled and whose neighbours moved by less than a quarter of the Tolerance since. 0 (the
+          default) visits every node in every sweep (the paper's Algorithm 1); 1 saves 12 to 57 % of
+          the visits for a quality within 0.002.</Documentation>
       </DoubleVectorProperty>
 
       <DoubleVectorProperty name="DistortionExponent" label="Distortion Exponent"

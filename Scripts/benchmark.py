@@ -20,7 +20,7 @@ fails on a number.
     peers: MSQ_DRIVER=/path/msq_driver UNTANGLE3D=/path/untangle3d Scripts/benchmark --peers
     baseline: --baseline /path/to/other/hcsmooth runs that binary (an earlier build) alternately
     with this one on every case and thread count and prints before/after CPU ratios, with
-    whether the nodes are bit-identical. The load average is printed at the start and the end:
+    whether the nodes are bit-identical; with --variants, on every flag set. The load average is printed at the start and the end:
     on a shared machine compare the ratios of one run, not figures of different runs.
 """
 import argparse
@@ -245,27 +245,46 @@ def load_average():
         return " ".join(f.read().split()[:3])
 
 
-def baseline_runs(names, threads, baseline, repeat):
-    """Each case and thread count with the baseline binary and with this build, alternately."""
+def flag_sets(spec):
+    """[(label, flags)] of a --variants spec; [("", [])] without one."""
+    if not spec:
+        return [("", [])]
+    sets = []
+    for item in spec.split(";"):
+        label, _, flags = item.partition("=")
+        sets.append((label.strip(), flags.split()))
+    return sets
+
+
+def baseline_runs(names, threads, baseline, repeat, spec=None):
+    """Each case, thread count (and --variants flag set) with the baseline binary and with this
+    build, alternately."""
     rows = []
     for name in names:
         for t in threads:
-            before, after = [], []
-            for _ in range(repeat):
-                before.append(smooth(name, t, tag="-baseline", binary=baseline))
-                after.append(smooth(name, t))
-            b = min(before, key=lambda r: r["cpu"])
-            a = min(after, key=lambda r: r["cpu"])
-            same = np.array_equal(read_points(b["output"]), read_points(a["output"]))
-            rows.append((name, t, b["cpu"], a["cpu"], a["cpu"] / b["cpu"], b["wall"], a["wall"],
-                         b["sweeps"], a["sweeps"], b["peak"], a["peak"],
-                         "identical" if same else "DIFFERENT"))
+            for label, flags in flag_sets(spec):
+                before, after = [], []
+                suffix = "-" + label if label else ""
+                for _ in range(repeat):
+                    before.append(smooth(name, t, flags, tag=suffix + "-baseline", binary=baseline))
+                    after.append(smooth(name, t, flags, tag=suffix))
+                b = min(before, key=lambda r: r["cpu"])
+                a = min(after, key=lambda r: r["cpu"])
+                same = np.array_equal(read_points(b["output"]), read_points(a["output"]))
+                rows.append(((name + " " + label).strip(), t, b["cpu"], a["cpu"],
+                             a["cpu"] / b["cpu"], b["wall"], a["wall"], b["smoothing"],
+                             a["smoothing"], b["sweeps"], a["sweeps"], b["sweep_equivalents"],
+                             a["sweep_equivalents"], b["min"], a["min"], b["mean"], a["mean"],
+                             b["peak"], a["peak"], "identical" if same else "DIFFERENT"))
     print_table("before (--baseline) / after (this build), alternately; CPU: user + system of the "
                 "whole run, best of --repeat",
                 ["case", "threads", "CPU before", "CPU after", "ratio", "wall before",
-                 "wall after", "sweeps b.", "sweeps a.", "MiB before", "MiB after", "nodes"],
-                rows, ["%s", "%d", "%.2f", "%.2f", "%.3f", "%.2f", "%.2f", "%d", "%d", "%.0f",
-                       "%.0f", "%s"])
+                 "wall after", "smooth b.", "smooth a.", "sweeps b.", "sweeps a.", "sw. eq. b.",
+                 "sw. eq. a.", "min q b.", "min q a.", "mean q b.", "mean q a.", "MiB before",
+                 "MiB after", "nodes"],
+                rows, ["%s", "%d", "%.2f", "%.2f", "%.3f", "%.2f", "%.2f", "%.2f", "%.2f", "%d",
+                       "%d", "%.1f", "%.1f", "%.4f", "%.4f", "%.4f", "%.4f", "%.0f", "%.0f",
+                       "%s"])
 
 
 def print_table(title, header, rows, formats):
@@ -282,10 +301,7 @@ def print_table(title, header, rows, formats):
 
 def variants(names, threads, spec, plot):
     """Each case once per flag set, printed side by side with ratios to the first set."""
-    sets = []
-    for item in spec.split(";"):
-        label, _, flags = item.partition("=")
-        sets.append((label.strip(), flags.split()))
+    sets = flag_sets(spec)
     rows = []
     for name in names:
         runs = [smooth(name, threads, flags, tag="-" + label) for label, flags in sets]
@@ -340,7 +356,7 @@ def main():
     ensure_generated(names)
     print("load average at the start: %s (%d cores)" % (load_average(), os.cpu_count()))
     if args.baseline:
-        baseline_runs(names, threads, os.path.abspath(args.baseline), args.repeat)
+        baseline_runs(names, threads, os.path.abspath(args.baseline), args.repeat, args.variants)
         print("load average at the end: %s" % load_average())
         return
 

@@ -28,6 +28,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -41,6 +42,15 @@ namespace
 
 // Progress is reported (and abort checked) every this many node visits.
 constexpr long long ProgressInterval = 256;
+
+// A node settled by its last visit is visited again by a full sweep of the active set once the
+// other nodes of its cells moved by more than this times the tolerance on average
+// (SmootherRun::IsSettled): a quarter, so that its local minimum is still well within the
+// tolerance of where that visit left it. Measured (performance.md): 0.5 saved more visits but
+// lost 0.004 of minimum quality on the propeller against the every-node run, 0.25 nothing.
+constexpr double SettledDrift = 0.25;
+// The fixed point of the summed moves: 2^-32 of a local size.
+constexpr double DriftUnit = 4294967296.0;
 
 // Displacement recorded for a node that an active-set sweep skipped (a visit that does not move
 // its node records -1).
@@ -435,14 +445,24 @@ private:
   void NodeMoved(long long n);
   void FollowAllCells();
   void FollowCell(long long c);
-  double VisitNode(long long n, Stage stage, const GeometryModel* geometry, int& rejected);
+  double VisitNode(long long n,
+    Stage stage,
+    const GeometryModel* geometry,
+    int& rejected,
+    bool& settled);
   double MoveNode(long long n, Stage stage, const NodeSolveResult& solved);
   NodeSolveResult SolveNode(long long n,
     Stage stage,
     const GeometryModel* geometry,
     const StepGuard* guard) const;
   bool IsActive(long long n) const;
+  bool IsSettled(long long n) const;
+  bool Settles(const NodeSolveResult& solved) const;
+  std::vector<std::int64_t> DriftLimits() const;
   void MarkNeighbourhood(long long n);
+  void NoteVisit(long long n, double displacement, bool settled);
+  /// From the next colour on, every node's local problem is a new one (new deltas or rules).
+  void ForgetSettled() { ObjectiveSince_ = Step_ + 1; }
   void WriteNode(long long n, Stage stage, const NodeSolveResult& solved);
 
   SmoothingMesh& Mesh_;
@@ -471,6 +491,7 @@ private:
   /// moves nearly every node, hence changes nearly every cell).
   std::optional<MeshStateCache> StateCache_;
   double LastRelativeDelta_ = std::numeric_limits<double>::quiet_NaN();
+  long long LastInverted_ = 0;     ///< of the state the last ChooseDelta read
   std::vector<double> CellDeltas_; ///< automatic delta: per cell, fixed within a sweep
   std::vector<const ReferenceElement*> CellRules_; ///< objective rule per cell, fixed per sweep
   std::vector<double> PenaltyScales_; ///< untangling penalty per cell (0: none), fixed per sweep
@@ -488,6 +509,19 @@ private:
   /// visited one (nodes of a colour share no cell), so the result does not depend on the threads.
   std::vector<std::atomic<int>> LastMoved_;
   const double ActiveThreshold_;
+  /// With the active set, the nodes a full sweep need not visit (IsSettled). Colours are numbered
+  /// through the run (Step_); Settled_[n] is the colour of n's last visit if that visit settled
+  /// it (it stopped before its last Newton iteration and moved it by less than the tolerance),
+  /// else -1; Drift_[n] the relative moves of the other nodes of its cells since then, each
+  /// counted once per cell it shares with n, summed in units of 2^-32 (integers: the concurrent
+  /// sums of a colour's visits come out the same in any order); DriftLimit_[n] the drift at
+  /// which n's neighbours moved SettledDrift times the tolerance on average;
+  /// ObjectiveSince_ the first colour of the current objective (deltas, cell rules).
+  std::vector<std::atomic<std::int64_t>> Drift_;
+  std::vector<std::int64_t> DriftLimit_;
+  std::vector<int> Settled_;
+  int Step_ = 0;
+  int ObjectiveSince_ = 0;
   int Sweep_ = 0;
   bool FullSweep_ = true;
   std::string Error_;
@@ -560,6 +594,13 @@ SmootherRun::SmootherRun(SmoothingMesh& mesh,
   if (options.ActiveSetFraction > 0.0)
   {
     StateCache_.emplace(mesh.NumberOfCells());
+    Drift_ = std::vector<std::atomic<std::int64_t>>(static_cast<std::size_t>(mesh.NumberOfNodes()));
+    for (std::atomic<std::int64_t>& drift : Drift_)
+    {
+      drift.store(0, std::memory_order_relaxed);
+    }
+    Settled_.assign(static_cast<std::size_t>(mesh.NumberOfNodes()), -1);
+    DriftLimit_ = DriftLimits();
   }
   Objective_.SetExponent(options.DistortionExponent);
   Newton_.MaximumIterations = options.NewtonIterationsPerVisit;
@@ -682,6 +723,7 @@ bool SmootherRun::SmoothStage(int index,
   for (std::size_t c = 0; c < stage.Colours.size(); ++c)
   {
     const std::vector<long long>& colour = stage.Colours[c];
+    ++Step_;
     SmoothColour(stage.Kind, colour, parallel);
     RefreshCopies(index, static_cast<int>(c));
     for (std::size_t v = 0; v < colour.size(); ++v)
@@ -735,10 +777,7 @@ void SmootherRun::RefreshCopies(int stage, int colour)
     const double dz = point[2] - before[3 * k + 2];
     const double displacement =
       std::sqrt(dx * dx + dy * dy + dz * dz) / Topology_.LocalSize[static_cast<std::size_t>(n)];
-    if (displacement > ActiveThreshold_)
-    {
-      MarkNeighbourhood(n);
-    }
+    NoteVisit(n, displacement, false);
   }
 }
 
@@ -815,11 +854,9 @@ void SmootherRun::SmoothColour(Stage stage, const std::vector<long long>& colour
         Rejections_[i] = 0;
         continue;
       }
-      Displacements_[i] = VisitNode(n, stage, geometry, Rejections_[i]);
-      if (Displacements_[i] > ActiveThreshold_)
-      {
-        MarkNeighbourhood(n);
-      }
+      bool settled = false;
+      Displacements_[i] = VisitNode(n, stage, geometry, Rejections_[i], settled);
+      NoteVisit(n, Displacements_[i], settled);
     }
   };
   const auto size = static_cast<std::ptrdiff_t>(colour.size());
@@ -833,21 +870,91 @@ void SmootherRun::SmoothColour(Stage stage, const std::vector<long long>& colour
   }
 }
 
-// Whether node n is visited in the current sweep: always in a full sweep, otherwise if its
-// neighbourhood moved since the previous sweep began (a conservative "since its last visit").
+// Whether node n is visited in the current sweep. Without the active set, always. With it, in a
+// sweep that may end the run unless it is settled (IsSettled), in the others if its
+// neighbourhood moved by more than the active threshold since the previous sweep began.
 bool SmootherRun::IsActive(long long n) const
 {
-  return FullSweep_ ||
-         LastMoved_[static_cast<std::size_t>(n)].load(std::memory_order_relaxed) >= Sweep_ - 1;
+  if (!(Options_.ActiveSetFraction > 0.0))
+  {
+    return true;
+  }
+  if (FullSweep_)
+  {
+    return !IsSettled(n);
+  }
+  return LastMoved_[static_cast<std::size_t>(n)].load(std::memory_order_relaxed) >= Sweep_ - 1;
 }
 
-// Node n moved: every node sharing a cell with it (and n) has a new local objective.
-void SmootherRun::MarkNeighbourhood(long long n)
+// Node n's last visit settled it on the current objective, and the other nodes of its cells
+// moved since by less than SettledDrift times the tolerance on average (each weighted by the
+// cells it shares with n, its moves summed): a visit now would move it by less than the
+// tolerance. Why: the visit it settled in left it within the step tolerance (1 % of the
+// tolerance) of its local minimum, and that minimum follows the nodes around it as a balance
+// of their positions (moving them all by d moves it by d: the distortion does not see
+// translations), so by about the weighted mean of their moves.
+bool SmootherRun::IsSettled(long long n) const
+{
+  const auto i = static_cast<std::size_t>(n);
+  return Settled_[i] >= ObjectiveSince_ &&
+         Drift_[i].load(std::memory_order_relaxed) <= DriftLimit_[i];
+}
+
+// Per node, SettledDrift times the tolerance in drift units, times the weight of its
+// neighbourhood: the other nodes of its cells, counted once per cell.
+std::vector<std::int64_t> SmootherRun::DriftLimits() const
+{
+  std::vector<std::int64_t> limits(static_cast<std::size_t>(Mesh_.NumberOfNodes()));
+  for (std::size_t i = 0; i < limits.size(); ++i)
+  {
+    long long others = 0;
+    for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
+    {
+      const auto cell = static_cast<std::size_t>(Topology_.NodeCells[static_cast<std::size_t>(k)]);
+      others += Mesh_.CellOffsets[cell + 1] - Mesh_.CellOffsets[cell] - 1;
+    }
+    limits[i] = static_cast<std::int64_t>(
+      SettledDrift * Options_.Tolerance * DriftUnit * static_cast<double>(others));
+  }
+  return limits;
+}
+
+// After node n moved by `displacement` (relative; < 0: not moved) in a visit, or its copy took
+// its owner's move (`settled` false: a copy is never visited here), the active-set marks.
+void SmootherRun::NoteVisit(long long n, double displacement, bool settled)
 {
   if (!(Options_.ActiveSetFraction > 0.0))
   {
     return; // every sweep visits every node: nothing reads the marks (shared writes, 1 %)
   }
+  const auto i = static_cast<std::size_t>(n);
+  if (displacement > ActiveThreshold_)
+  {
+    MarkNeighbourhood(n);
+  }
+  if (displacement > 0.0)
+  {
+    // Once per cell: the weight of n in the balance of each node of its cells.
+    const auto units = static_cast<std::int64_t>(std::min(displacement, 1e6) * DriftUnit);
+    for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
+    {
+      const auto cell = static_cast<std::size_t>(Topology_.NodeCells[static_cast<std::size_t>(k)]);
+      for (long long a = Mesh_.CellOffsets[cell]; a < Mesh_.CellOffsets[cell + 1]; ++a)
+      {
+        const auto other =
+          static_cast<std::size_t>(Mesh_.CellConnectivity[static_cast<std::size_t>(a)]);
+        Drift_[other].fetch_add(units, std::memory_order_relaxed);
+      }
+    }
+  }
+  Drift_[i].store(0, std::memory_order_relaxed); // its own move is the visit's result
+  Settled_[i] = settled && displacement < Options_.Tolerance ? Step_ : -1;
+}
+
+// Node n moved by more than the active threshold: every node sharing a cell with it (and n)
+// has a new local objective.
+void SmootherRun::MarkNeighbourhood(long long n)
+{
   const auto i = static_cast<std::size_t>(n);
   for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
   {
@@ -867,7 +974,8 @@ void SmootherRun::MarkNeighbourhood(long long n)
 double SmootherRun::VisitNode(long long n,
   Stage stage,
   const GeometryModel* geometry,
-  int& rejected)
+  int& rejected,
+  bool& settled)
 {
   const auto i = static_cast<std::size_t>(n);
   if (stage == Stage::Plane && Mesh_.NodeTag[i] >= 1 && Mesh_.NodeTag[i] <= FaceCount_ &&
@@ -879,6 +987,7 @@ double SmootherRun::VisitNode(long long n,
   if (!Options_.GuaranteeValidity)
   {
     const NodeSolveResult solved = SolveNode(n, stage, geometry, nullptr);
+    settled = Settles(solved);
     if (!solved.Moved)
     {
       return -1.0;
@@ -907,6 +1016,7 @@ double SmootherRun::VisitNode(long long n,
     guard.RequireOrder(&*order);
   }
   const NodeSolveResult solved = SolveNode(n, stage, geometry, &guard);
+  settled = Settles(solved);
   rejected = guard.Rejections();
   if (!solved.Moved)
   {
@@ -916,6 +1026,14 @@ double SmootherRun::VisitNode(long long n,
   const double displacement = MoveNode(n, stage, solved);
   NodeMoved(n);
   return displacement;
+}
+
+// The visit stopped before its last Newton iteration: its last step was below the step tolerance,
+// or it found no decrease. A visit of the same problem from where it ended would move the node
+// by about that tolerance at most (by nothing in the second case).
+bool SmootherRun::Settles(const NodeSolveResult& solved) const
+{
+  return !solved.Moved || solved.Statistics.Iterations < Newton_.MaximumIterations;
 }
 
 // Writes a solved node and returns its displacement relative to its local size.
@@ -983,6 +1101,14 @@ NodeSolveResult SmootherRun::SolveNode(long long n,
 // its own reference measure, fixed for the sweep (theory-smoother.md section 4).
 double SmootherRun::ChooseDelta(const MeshState& state)
 {
+  // The rules of the cells not proved valid change from sweep to sweep (ChooseCellRules), and
+  // so do those of a cell that was not proved valid before: the global count, the same on every
+  // piece of a distributed mesh.
+  if (state.Inverted > 0 || LastInverted_ > 0)
+  {
+    ForgetSettled();
+  }
+  LastInverted_ = state.Inverted;
   if (Options_.Delta >= 0.0)
   {
     Objective_.SetDelta(Options_.Delta);
@@ -993,6 +1119,7 @@ double SmootherRun::ChooseDelta(const MeshState& state)
   if (StateCache_ && !(relative == LastRelativeDelta_))
   {
     StateCache_->Invalidate(); // every cell's objective has a new delta
+    ForgetSettled();
   }
   LastRelativeDelta_ = relative;
   CellDeltas_.resize(Topology_.CellReferenceMeasure.size());
@@ -1100,6 +1227,7 @@ long long SmootherRun::Rescue(int rings)
   if (StateCache_)
   {
     StateCache_->Invalidate();
+    ForgetSettled();
   }
   return report.MovedCurve + report.MovedSurface + report.MovedInterior;
 }
@@ -1123,6 +1251,7 @@ void SmootherRun::Restore(const Snapshot& snapshot)
   if (StateCache_)
   {
     StateCache_->Invalidate();
+    ForgetSettled();
   }
 }
 

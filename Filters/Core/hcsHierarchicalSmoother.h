@@ -70,10 +70,14 @@ struct SmootherOptions
   /// Active set: after the first sweep a node is visited only if a node it shares a cell with
   /// (or itself) moved by more than ActiveSetFraction * Tolerance (relative to that node's local
   /// size) since its previous visit; nodes whose neighbourhood stood still would barely move.
-  /// The stopping rule is unchanged: the run converges only after a sweep that visited every
-  /// node and moved none by Tolerance or more (an active-set sweep below the tolerance is
-  /// followed by a full one). <= 0 (the default): every sweep visits every node (Algorithm 1 as
-  /// printed). 1 saves 10 to 45 % of the visits at a quality within 0.002 (performance.md).
+  /// The run converges only after a full sweep (an active-set sweep below the tolerance is
+  /// followed by one) that moved no node by Tolerance or more; with the active set a full sweep
+  /// skips the nodes whose last visit settled them (stopped before its last Newton iteration,
+  /// moved by less than Tolerance) on nearly the same local problem as now (the other nodes of
+  /// their cells moved by less than a quarter of Tolerance on average since, the deltas and
+  /// cell rules are the same). The per-sweep evaluation recomputes only the cells around the
+  /// nodes that moved. <= 0 (the default): every sweep visits every node (Algorithm 1 as
+  /// printed). 1 saves 12 to 57 % of the visits at a quality within 0.002 (performance.md).
   double ActiveSetFraction = 0.0;
   /// The power p of the element objective, f_e = 1/p sum_q W_q |eta*_q - 1|^p (hcsDistortion.h),
   /// in [2, 64]. 2 (the default) is the paper's Eq. 5, the sum of squares, which the minimum
@@ -97,7 +101,9 @@ struct SweepRecord
   long long MovedNodes = 0;    ///< visits that moved their node
   long long RejectedSteps = 0; ///< line-search trials the validity guard refused
   double Seconds = 0.0;        ///< wall time since Run() started
-  bool FullSweep = true;       ///< every node was visited (false: an active-set sweep)
+  /// A sweep that may end the run: every node was visited (with the active set: every node not
+  /// settled on its current local problem, see ActiveSetFraction); false: an active-set sweep.
+  bool FullSweep = true;
   /// Wall time of the sweep's stages: curve nodes, surface nodes, interior (volume or plane)
   /// nodes, and the evaluation of the whole mesh after the sweep (objective, quality, delta).
   double CurveSeconds = 0.0;

@@ -1,8 +1,10 @@
 // The active set (SmootherOptions::ActiveSetFraction): after the first sweep only the nodes whose
-// neighbourhood moved are visited, and the run still stops only after a sweep that visited every
-// node and moved none by the tolerance. The reference is the same run without the active set
-// (Algorithm 1 as printed: every node in every sweep): both must converge to the same quality
-// (to the 0.002 the performance issue allows), the active set with fewer visits.
+// neighbourhood moved are visited, and the run still stops only after a full sweep that moved no
+// node by the tolerance, where full means every node but those settled on their current local
+// problem. The reference is the same run without the active set (Algorithm 1 as printed: every
+// node in every sweep): both must converge to the same quality (to the 0.002 the performance
+// issue allows), the active set with fewer visits; and the stopping rule must hold as printed:
+// one more sweep over every node, from the result, moves none by the tolerance.
 #include "TestHierarchicalSmootherGeometry.h"
 
 #include "hcsHierarchicalSmoother.h"
@@ -16,10 +18,12 @@ namespace
 
 hcs::SmootherResult Smooth(const hcs_test::AnalyticModel& model,
   hcs::SmoothingMesh& mesh,
-  double fraction)
+  double fraction,
+  int sweeps = hcs::SmootherOptions{}.MaximumSweeps)
 {
   hcs::SmootherOptions options;
   options.ActiveSetFraction = fraction;
+  options.MaximumSweeps = sweeps;
   options.Threads = 2;
   return hcs::HierarchicalSmoother(&model, options).Run(mesh);
 }
@@ -65,26 +69,38 @@ TEST(HierarchicalSmootherActiveSet, SameQualityAsEveryNodeEverySweepWithFewerVis
       EXPECT_TRUE(reference.History[s].FullSweep);
       EXPECT_EQ(reference.History[s].NodeVisits, FreeNodes(input));
     }
-    // With it: the first and the last sweep are full, some in between are not, and the
-    // stopping rule is judged on the last (full) one.
+    // With it: the first sweep visits every node, the last is full and judges the stopping
+    // rule, and full sweeps after the first skip the settled nodes (so do the others).
+    const double tolerance = hcs::SmootherOptions{}.Tolerance;
     const hcs::SweepRecord& last = result.History.back();
     EXPECT_TRUE(result.History[1].FullSweep);
+    EXPECT_EQ(result.History[1].NodeVisits, FreeNodes(input));
     EXPECT_TRUE(last.FullSweep);
-    EXPECT_EQ(last.NodeVisits, FreeNodes(input));
-    EXPECT_LT(last.MaximumDisplacement, hcs::SmootherOptions{}.Tolerance);
+    EXPECT_LT(last.MaximumDisplacement, tolerance);
     bool skipped = false;
+    bool skippedInFull = false;
     for (std::size_t s = 1; s < result.History.size(); ++s)
     {
       const hcs::SweepRecord& r = result.History[s];
       EXPECT_LE(r.NodeVisits, FreeNodes(input)) << "sweep " << s;
-      if (r.FullSweep)
-      {
-        EXPECT_EQ(r.NodeVisits, FreeNodes(input)) << "sweep " << s;
-      }
       skipped = skipped || r.NodeVisits < FreeNodes(input);
+      skippedInFull = skippedInFull || (r.FullSweep && r.NodeVisits < FreeNodes(input));
     }
     EXPECT_TRUE(skipped);
+    EXPECT_TRUE(skippedInFull);
     EXPECT_LT(TotalVisits(result), TotalVisits(reference));
+
+    // The stopping rule as printed: a sweep over every node, from either result, moves none by
+    // the tolerance (a new run: its first sweep is full, without the active set).
+    for (const hcs::SmoothingMesh* smoothed : { &plain, &active })
+    {
+      hcs::SmoothingMesh again = *smoothed;
+      const hcs::SmootherResult check = Smooth(model, again, 0.0, 1);
+      ASSERT_EQ(check.History.size(), 2u);
+      EXPECT_EQ(check.History[1].NodeVisits, FreeNodes(input));
+      EXPECT_LT(check.History[1].MaximumDisplacement, tolerance)
+        << (smoothed == &plain ? "every node" : "active set");
+    }
 
     EXPECT_EQ(last.InvertedCount, 0);
     EXPECT_NEAR(last.MinimumQuality, reference.History.back().MinimumQuality, 2e-3);
