@@ -307,9 +307,10 @@ def variants(names, threads, spec, plot):
         runs = [smooth(name, threads, flags, tag="-" + label) for label, flags in sets]
         first = runs[0]
         for (label, _), r in zip(sets, runs):
-            rows.append(("%s %s" % (name, label), r["sweeps"], r["sweep_equivalents"],
+            rows.append(("%s %s" % (name, label), r["sweeps"], r["sweep_equivalents"], r["wall"],
                          r["smoothing"], r["cpu"], r["cpu"] / first["cpu"], r["min"], r["mean"],
-                         r["min"] - first["min"], r["mean"] - first["mean"], r["inverted"]))
+                         r["min"] - first["min"], r["mean"] - first["mean"], r["inverted"],
+                         r["peak"]))
         if plot:
             picture = os.path.join(ROOT, "Documentation", "pictures", "sweeps_%s.png" % name)
             subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "Scripts", "plot_history.py"),
@@ -319,10 +320,10 @@ def variants(names, threads, spec, plot):
     print_table("variants (%d threads; CPU: user + system seconds of the whole hcsmooth run, the "
                 "steadier figure on a shared machine; ratio and differences to the first)" %
                 threads,
-                ["case / flags", "sweeps", "sweep eq.", "smooth s", "CPU s", "CPU ratio",
-                 "min q", "mean q", "d min", "d mean", "inverted"], rows,
-                ["%s", "%d", "%.1f", "%.2f", "%.2f", "%.2f", "%.4f", "%.4f", "%+.4f", "%+.4f",
-                 "%d"])
+                ["case / flags", "sweeps", "sweep eq.", "wall s", "smooth s", "CPU s",
+                 "CPU ratio", "min q", "mean q", "d min", "d mean", "inverted", "peak MiB"], rows,
+                ["%s", "%d", "%.1f", "%.2f", "%.2f", "%.2f", "%.2f", "%.4f", "%.4f", "%+.4f",
+                 "%+.4f", "%d", "%.0f"])
 
 
 def main():

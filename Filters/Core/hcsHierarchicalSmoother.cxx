@@ -47,7 +47,7 @@ constexpr long long ProgressInterval = 256;
 // other nodes of its cells moved by more than this times the tolerance on average
 // (SmootherRun::IsSettled): a quarter, so that its local minimum is still well within the
 // tolerance of where that visit left it. Measured (performance.md): 0.5 saved more visits but
-// lost 0.004 of minimum quality on the propeller against the every-node run, 0.25 nothing.
+// lost 0.005 of minimum quality on the propeller against the every-node run, 0.25 0.0002.
 constexpr double SettledDrift = 0.25;
 // The fixed point of the summed moves: 2^-32 of a local size.
 constexpr double DriftUnit = 4294967296.0;
