@@ -21,6 +21,21 @@ namespace
 
 using Vector3 = std::array<double, 3>;
 
+Vector3 Subtract(const Vector3& a, const Vector3& b)
+{
+  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
+}
+
+Vector3 CrossProduct(const Vector3& a, const Vector3& b)
+{
+  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
+}
+
+double Dot(const Vector3& a, const Vector3& b)
+{
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
 // Identity of a node: its (linear vertex, weight * p^3) pairs, sorted by vertex.
 using NodeKey = std::vector<long long>;
 
@@ -92,6 +107,12 @@ private:
   std::set<int> CornerCandidates(long long node,
     const std::vector<std::set<int>>& candidates,
     const std::map<int, std::set<int>>& curveSurfaces) const;
+  std::set<int> CommonCandidates(const Face& face,
+    const std::vector<std::set<int>>& candidates,
+    const std::map<int, std::set<int>>* curveSurfaces) const;
+  Vector3 FaceCentre(const Face& face) const;
+  int NearestSurface(const Vector3& centre, const std::set<int>& surfaces) const;
+  double Tangency(const Face& face, const Vector3& centre, int surface) const;
   bool SurfaceParameters(long long node, int surface, const double* guess, double uv[2]);
   void PlaceBoundaryFace(Face& face);
   void PlaceInteriorFace(const Face& face);
@@ -378,9 +399,14 @@ std::set<int> Elevator::CornerCandidates(long long node,
 }
 
 // The surface of a boundary face: its surface nodes' tag; else the surface shared by the
-// candidates of its corners (CornerCandidates; vertex corners count only when no corner is on
-// a curve, since a vertex's own faces may all lie on one of the surfaces at the vertex), the
-// nearest one to the face's centre when several remain.
+// candidates of its corners, the nearest one to the face's centre when several remain. Two
+// readings of "its corners' candidates" each fail somewhere: with the vertex corners and the
+// faces around every corner (LocalCandidates), a blade's tip-cap triangle whose corners are all
+// on the tip curve sees only the blade's side; with the curve corners' whole curves instead
+// (CurveCandidates), an annular cap one element wide between two circles of a thin shell, whose
+// faces have no surface node at all, sees only the spheres. When the two readings disagree, the
+// face takes the surface its own plane is closer to: a face that lies on a surface is tangent to
+// it up to O(h) of curvature, the wrong surface meets it at the dihedral angle of their curve.
 int Elevator::SurfaceOfFace(const Face& face,
   const std::vector<std::set<int>>& candidates,
   const std::map<int, std::set<int>>& curveSurfaces) const
@@ -403,16 +429,39 @@ int Elevator::SurfaceOfFace(const Face& face,
       votes.begin(), votes.end(), [](const auto& x, const auto& y) { return x.second < y.second; })
       ->first;
   }
+  const Vector3 centre = FaceCentre(face);
+  const int local = NearestSurface(centre, CommonCandidates(face, candidates, nullptr));
+  if (!curveCorner)
+  {
+    return local;
+  }
+  const int along = NearestSurface(centre, CommonCandidates(face, candidates, &curveSurfaces));
+  if (local == along || local == 0 || along == 0)
+  {
+    return along != 0 ? along : local;
+  }
+  return Tangency(face, centre, along) >= Tangency(face, centre, local) ? along : local;
+}
+
+// The surfaces every corner of the face may lie on. Without curveSurfaces: the surfaces of the
+// faces around each corner. With it: only the curve corners count, each with every surface seen
+// along its curve too (a vertex's own faces may all lie on one of the surfaces at the vertex).
+// Every surface when nothing is common.
+std::set<int> Elevator::CommonCandidates(const Face& face,
+  const std::vector<std::set<int>>& candidates,
+  const std::map<int, std::set<int>>* curveSurfaces) const
+{
   std::set<int> common;
   bool first = true;
-  for (int k = 0; k < corners; ++k)
+  for (int k = 0; k < ElementNodeCount(face.Family); ++k)
   {
     const long long node = face.Nodes[static_cast<std::size_t>(k)];
-    if (curveCorner && Dimension_[static_cast<std::size_t>(node)] != 1)
+    if (curveSurfaces && Dimension_[static_cast<std::size_t>(node)] != 1)
     {
       continue;
     }
-    const std::set<int> own = CornerCandidates(node, candidates, curveSurfaces);
+    const std::set<int> own = curveSurfaces ? CornerCandidates(node, candidates, *curveSurfaces)
+                                            : candidates[static_cast<std::size_t>(node)];
     if (first)
     {
       common = own;
@@ -431,20 +480,30 @@ int Elevator::SurfaceOfFace(const Face& face,
       common.insert(s);
     }
   }
+  return common;
+}
+
+Vector3 Elevator::FaceCentre(const Face& face) const
+{
+  const int corners = ElementNodeCount(face.Family);
   Vector3 centre = { 0.0, 0.0, 0.0 };
   for (int k = 0; k < corners; ++k)
   {
-    for (int c = 0; c < 3; ++c)
+    const Vector3& p = Points_[static_cast<std::size_t>(face.Nodes[static_cast<std::size_t>(k)])];
+    for (std::size_t c = 0; c < 3; ++c)
     {
-      centre[static_cast<std::size_t>(c)] +=
-        Points_[static_cast<std::size_t>(face.Nodes[static_cast<std::size_t>(k)])]
-               [static_cast<std::size_t>(c)] /
-        corners;
+      centre[c] += p[c] / corners;
     }
   }
+  return centre;
+}
+
+// The surface among `surfaces` nearest to `centre` (0 when no projection succeeds).
+int Elevator::NearestSurface(const Vector3& centre, const std::set<int>& surfaces) const
+{
   int best = 0;
   double bestDistance = HUGE_VAL;
-  for (const int s : common)
+  for (const int s : surfaces)
   {
     double u = 0.0;
     double v = 0.0;
@@ -456,6 +515,31 @@ int Elevator::SurfaceOfFace(const Face& face,
     }
   }
   return best;
+}
+
+// |cos| of the angle between the face's plane normal (the corners' diagonals for a quad) and
+// the surface's normal at the projection of the face's centre; -1 when the projection fails.
+double Elevator::Tangency(const Face& face, const Vector3& centre, int surface) const
+{
+  const auto corner = [&](int k) -> const Vector3&
+  { return Points_[static_cast<std::size_t>(face.Nodes[static_cast<std::size_t>(k)])]; };
+  const bool quad = ElementNodeCount(face.Family) == 4;
+  const Vector3 a = Subtract(corner(quad ? 2 : 1), corner(0));
+  const Vector3 b = Subtract(corner(quad ? 3 : 2), corner(quad ? 1 : 0));
+  const Vector3 faceNormal = CrossProduct(a, b);
+  double u = 0.0;
+  double v = 0.0;
+  double distance = HUGE_VAL;
+  if (!Geometry_.ProjectOnSurface(surface, centre.data(), u, v, distance))
+  {
+    return -1.0;
+  }
+  Vector3 du{};
+  Vector3 dv{};
+  Geometry_.SurfaceD2(surface, u, v, nullptr, du.data(), dv.data(), nullptr, nullptr, nullptr);
+  const Vector3 surfaceNormal = CrossProduct(du, dv);
+  const double lengths = std::sqrt(Dot(faceNormal, faceNormal) * Dot(surfaceNormal, surfaceNormal));
+  return lengths > 0.0 ? std::abs(Dot(faceNormal, surfaceNormal)) / lengths : -1.0;
 }
 
 std::string Elevator::ChooseSurfaces()

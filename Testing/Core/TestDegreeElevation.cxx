@@ -6,6 +6,8 @@
 //   valid, and the volume converging to pi (R^2 - r^2) h with the order;
 // - triangles on a sphere through its poles and across its seam: every node on the sphere and
 //   next to where it belongs;
+// - cap triangles with every corner on a curve (a tip cap at its curve's seam vertex, a thin
+//   annulus at the seam): on the cap, not on the surface next to it;
 // - the harmonic extension reproduces affine data; bad input is refused with a message.
 #include "hcsHighOrderTestModels.h"
 
@@ -20,6 +22,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -428,6 +431,85 @@ TEST(DegreeElevation, CapTriangleWithAllCornersOnTheClosedCurveStaysOnTheCap)
     {
       EXPECT_EQ(hcs::EvaluateMeshQuality(View(mesh)).Overall.Inverted, 0);
     }
+  }
+}
+
+// The hollow cylinder one wedge thick: each (r, theta) cell of HollowCylinderMesh(1, NT, NZ)
+// split along its diagonal into two wedges, so the caps are annuli one triangle wide whose
+// faces have no surface node at all (every corner is on a circle, or a seam vertex), as a
+// mesher leaves a thin shell's cut.
+hcs::SmoothingMesh ThinHollowCylinderWedges(int NT, int NZ)
+{
+  hcs::SmoothingMesh mesh = HollowCylinderMesh(1, NT, NZ);
+  auto id = [&](int i, int j, int k)
+  { return (static_cast<long long>(k) * NT + (j % NT)) * 2 + i; };
+  mesh.CellConnectivity.clear();
+  mesh.CellOffsets.assign(1, 0);
+  mesh.CellTypes.clear();
+  for (int k = 0; k < NZ; ++k)
+    for (int j = 0; j < NT; ++j)
+    {
+      // Counter-clockwise seen from +z, bottom triangle then top.
+      const std::array<std::array<int, 2>, 3> halves[2] = {
+        { { { 0, j }, { 1, j }, { 1, j + 1 } } }, { { { 0, j }, { 1, j + 1 }, { 0, j + 1 } } }
+      };
+      for (const auto& triangle : halves)
+      {
+        for (const int level : { k, k + 1 })
+          for (const auto& corner : triangle)
+            mesh.CellConnectivity.push_back(id(corner[0], corner[1], level));
+        mesh.CellOffsets.push_back(static_cast<long long>(mesh.CellConnectivity.size()));
+        mesh.CellTypes.push_back(ElementType::Wedge);
+      }
+    }
+  return mesh;
+}
+
+// A cap triangle at the seam with two corners on the seam vertices (inner and outer circle) and
+// one on the outer circle only: the faces along the outer circle that have a surface node are
+// all on the outer cylinder, but the triangle lies on the annulus (its plane is the cap's, at
+// right angles to the cylinder). Every node between cap corners that is not on a circle edge
+// must be on the annulus, at the cap's height, and the elevated mesh valid.
+TEST(DegreeElevation, ThinAnnulusCapTrianglesAtTheSeamStayOnTheAnnulus)
+{
+  const AnalyticModel model = HollowCylinderModel();
+  const int NT = 12;
+  const hcs::SmoothingMesh linear = ThinHollowCylinderWedges(NT, 2);
+  ASSERT_EQ(hcs::EvaluateMeshQuality(View(linear)).Overall.Inverted, 0);
+  for (int p = 2; p <= 4; ++p)
+  {
+    SCOPED_TRACE("order " + std::to_string(p));
+    hcs::DegreeElevationOptions options;
+    options.Order = p;
+    const hcs::DegreeElevationResult result = hcs::ElevateDegree(linear, model, options);
+    ASSERT_TRUE(result.Message.empty()) << result.Message;
+    const hcs::SmoothingMesh& mesh = result.Mesh;
+    long long onAnnulus = 0;
+    for (long long n = linear.NumberOfNodes(); n < mesh.NumberOfNodes(); ++n)
+    {
+      EXPECT_LT(ClassificationError(model, mesh, n), 1e-12) << "node " << n;
+      const long long first = result.SourceOffsets[n];
+      const long long count = result.SourceOffsets[n + 1] - first;
+      const long long level = result.SourceNodes[first] / (2 * NT);
+      bool cap = level == 0 || level == 2;
+      for (long long k = first; k < first + count; ++k)
+      {
+        cap = cap && result.SourceNodes[k] / (2 * NT) == level;
+      }
+      const bool circleEdge =
+        count == 2 && result.SourceNodes[first] % 2 == result.SourceNodes[first + 1] % 2;
+      if (!cap || circleEdge)
+      {
+        continue;
+      }
+      ++onAnnulus;
+      EXPECT_EQ(mesh.NodeDimension[n], 2) << "node " << n;
+      EXPECT_EQ(mesh.NodeTag[n], level == 0 ? 3 : 4) << "node " << n;
+      EXPECT_NEAR(mesh.Points[3 * n + 2], 0.5 * level, 1e-12) << "node " << n;
+    }
+    // Per cap: NT radial edges, NT diagonals, 2 NT triangles.
+    EXPECT_EQ(onAnnulus, 2 * (2 * NT * (p - 1) + 2 * NT * (p - 1) * (p - 2) / 2));
+    EXPECT_EQ(hcs::EvaluateMeshQuality(View(mesh)).Overall.Inverted, 0);
   }
 }
 
