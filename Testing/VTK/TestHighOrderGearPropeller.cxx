@@ -20,8 +20,11 @@ using namespace hcs_test;
 
 /// The linear mesh `msh` smoothed, elevated to order 2 and smoothed again; prints the columns and
 /// checks that the linear and the curved results are valid and that the curved smoothing raised
-/// both the minimum and the mean of the elevated mesh.
-void CheckQuadraticPipeline(const std::string& msh, const std::string& stepName)
+/// both the minimum and the mean of the elevated mesh. curvedSweeps > 0 caps the curved smoothing
+/// (the default: the smoother's own limit, so the run ends converged).
+void CheckQuadraticPipeline(const std::string& msh,
+  const std::string& stepName,
+  int curvedSweeps = 0)
 {
   const std::string step = DataPath(stepName);
   auto input = ReadMesh(DataPath(msh), step);
@@ -35,7 +38,7 @@ void CheckQuadraticPipeline(const std::string& msh, const std::string& stepName)
   auto elevated = Elevate(linear.Grid, step, 2);
   ASSERT_TRUE(elevated);
   const GridSnapshot elevatedBefore(elevated);
-  const SmoothingRun curved = Smooth(elevated, step, false);
+  const SmoothingRun curved = Smooth(elevated, step, false, curvedSweeps);
 
   const QualitySummary inputQuality = Summarize(WithQuality(input));
   const QualitySummary linearQuality = Summarize(linear.Grid);
@@ -108,7 +111,11 @@ TEST(HighOrderGearPropeller, RandomizedGearAtOrderTwo)
 // cells) and the curved smoothing untangles it. The tip caps meet the tip's closed curve in
 // triangles with all three corners on the curve, at its seam vertex (the elevation's
 // CornerCandidates, hcsDegreeElevation.cxx).
+// The curved smoothing is capped at 12 sweeps to keep the test within ctest's timeout: the
+// converged run (hcsmooth --order 2, 42 sweeps, more than 10 minutes on this 2-core machine
+// under load) has no inverted cell left from its 4th sweep on, and its 12th sweep is already
+// above the elevated mesh's minimum and mean (0.560 and 0.8945; converged: 0.568 and 0.895).
 TEST(HighOrderGearPropeller, PropellerAtOrderTwo)
 {
-  CheckQuadraticPipeline("propeller.msh", "propeller.step");
+  CheckQuadraticPipeline("propeller.msh", "propeller.step", 12);
 }
