@@ -460,6 +460,20 @@ private:
   bool Settles(const NodeSolveResult& solved) const;
   std::vector<std::int64_t> DriftLimits() const;
   void MarkNeighbourhood(long long n);
+  /// visit(m) for every node m of every cell of node n (n itself included, once per cell).
+  template<class Visit>
+  void ForEachNodeOfCellsOf(long long n, Visit&& visit) const
+  {
+    const auto i = static_cast<std::size_t>(n);
+    for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
+    {
+      const auto cell = static_cast<std::size_t>(Topology_.NodeCells[static_cast<std::size_t>(k)]);
+      for (long long a = Mesh_.CellOffsets[cell]; a < Mesh_.CellOffsets[cell + 1]; ++a)
+      {
+        visit(static_cast<std::size_t>(Mesh_.CellConnectivity[static_cast<std::size_t>(a)]));
+      }
+    }
+  }
   void NoteVisit(long long n, double displacement, bool settled);
   /// From the next colour on, every node's local problem is a new one (new deltas or rules).
   void ForgetSettled() { ObjectiveSince_ = Step_ + 1; }
@@ -936,16 +950,8 @@ void SmootherRun::NoteVisit(long long n, double displacement, bool settled)
   {
     // Once per cell: the weight of n in the balance of each node of its cells.
     const auto units = static_cast<std::int64_t>(std::min(displacement, 1e6) * DriftUnit);
-    for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
-    {
-      const auto cell = static_cast<std::size_t>(Topology_.NodeCells[static_cast<std::size_t>(k)]);
-      for (long long a = Mesh_.CellOffsets[cell]; a < Mesh_.CellOffsets[cell + 1]; ++a)
-      {
-        const auto other =
-          static_cast<std::size_t>(Mesh_.CellConnectivity[static_cast<std::size_t>(a)]);
-        Drift_[other].fetch_add(units, std::memory_order_relaxed);
-      }
-    }
+    ForEachNodeOfCellsOf(
+      n, [&](std::size_t other) { Drift_[other].fetch_add(units, std::memory_order_relaxed); });
   }
   Drift_[i].store(0, std::memory_order_relaxed); // its own move is the visit's result
   Settled_[i] = settled && displacement < Options_.Tolerance ? Step_ : -1;
@@ -955,17 +961,8 @@ void SmootherRun::NoteVisit(long long n, double displacement, bool settled)
 // has a new local objective.
 void SmootherRun::MarkNeighbourhood(long long n)
 {
-  const auto i = static_cast<std::size_t>(n);
-  for (long long k = Topology_.NodeCellOffsets[i]; k < Topology_.NodeCellOffsets[i + 1]; ++k)
-  {
-    const auto cell = static_cast<std::size_t>(Topology_.NodeCells[static_cast<std::size_t>(k)]);
-    for (long long a = Mesh_.CellOffsets[cell]; a < Mesh_.CellOffsets[cell + 1]; ++a)
-    {
-      const auto other =
-        static_cast<std::size_t>(Mesh_.CellConnectivity[static_cast<std::size_t>(a)]);
-      LastMoved_[other].store(Sweep_, std::memory_order_relaxed);
-    }
-  }
+  ForEachNodeOfCellsOf(
+    n, [&](std::size_t other) { LastMoved_[other].store(Sweep_, std::memory_order_relaxed); });
 }
 
 // One node visit (Algorithm 1's smoothNode): solves, writes the node and its parameters, and
