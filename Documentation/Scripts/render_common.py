@@ -41,6 +41,14 @@ def show_scalar_bar(display, lut, view, title):
     bar.LabelColor = [0, 0, 0]
 
 
+def add_title(view, title):
+    """The title in black in the view's upper left corner."""
+    label = simple.Show(simple.Text(Text=title), view)
+    label.Color = [0, 0, 0]
+    label.FontSize = 14
+    label.WindowLocation = "Upper Left Corner"
+
+
 def colour_by_quality(display, view):
     """Cells coloured by the Quality array, 0 (inverted) dark red to 1 (ideal) blue, no NaN in
     sight (grey), with its scalar bar."""

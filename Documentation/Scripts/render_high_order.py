@@ -39,11 +39,7 @@ def show_quality(source, view, title):
     display.SetRepresentationType("Surface With Edges")
     display.NonlinearSubdivisionLevel = 3
     common.colour_by_quality(display, view)
-    text = simple.Text(Text=title)
-    label = simple.Show(text, view)
-    label.Color = [0, 0, 0]
-    label.FontSize = 14
-    label.WindowLocation = "Upper Left Corner"
+    common.add_title(view, title)
     quality.UpdatePipeline()
     return quality
 

@@ -60,11 +60,7 @@ def render(source, name, title, camera):
     display.SetRepresentationType("Surface With Edges")
     display.NonlinearSubdivisionLevel = 2
     common.colour_by_quality(display, view)
-    text = simple.Text(Text=title)
-    label = simple.Show(text, view)
-    label.Color = [0, 0, 0]
-    label.FontSize = 14
-    label.WindowLocation = "Upper Left Corner"
+    common.add_title(view, title)
     camera(view)
     data = simple.servermanager.Fetch(quality)
     q = data.GetCellData().GetArray("Quality")
